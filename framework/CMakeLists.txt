@@ -1,0 +1,23 @@
+# The framework library: RMP core, robot model and kinematics.
+add_library(rmpkit_core SHARED
+  src/errors.cpp
+  src/kinematics.cpp
+  src/leaves.cpp
+  src/lie.cpp
+  src/rmp.cpp
+  src/robot_model.cpp
+  src/task_maps.cpp
+  src/tree.cpp
+)
+add_library(rmpkit::core ALIAS rmpkit_core)
+target_include_directories(rmpkit_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(rmpkit_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge tinyxml)
+set_target_properties(rmpkit_core PROPERTIES OUTPUT_NAME rmpkit)
+
+add_executable(rmpkit cli/main.cpp cli/robot_command.cpp)
+target_link_libraries(rmpkit PRIVATE rmpkit_core)
+target_compile_definitions(rmpkit PRIVATE RMPKIT_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,25 @@
+// Shared pieces of the rmpkit command-line tool.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rmpkit::cli {
+
+/// Exit codes of every subcommand: success, internal failure, bad input.
+enum ExitCode : int { kExitOk = 0, kExitInternal = 1, kExitBadInput = 2 };
+
+/// Bad command-line input: printed as "rmpkit: error: ..." and exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// `rmpkit robot ...`; args exclude the subcommand name.
+int runRobotCommand(const std::vector<std::string>& args);
+
+/// Parses "v1,v2,..." into finite numbers; throws UsageError naming the option on bad text.
+std::vector<double> parseNumberList(const std::string& option, const std::string& text);
+
+}  // namespace rmpkit::cli

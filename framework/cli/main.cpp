@@ -1,0 +1,51 @@
+// rmpkit: the command-line entry point.
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "rmpkit/errors.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: rmpkit <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  robot URDF [--floating-base]             list links, joints, frames and collision bodies\n"
+    "  robot URDF --frame F --q v1,... [--qd v1,...] [--json] [--floating-base]\n"
+    "                                           pose, 6 x nv Jacobian and J̇q̇ of a frame\n"
+    "\n"
+    "exit codes: 0 success, 2 bad input, 1 internal failure\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rmpkit::cli;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::cout << kUsage;
+    return args.empty() ? kExitBadInput : kExitOk;
+  }
+  if (args[0] == "--version") {
+    std::cout << "rmpkit " << RMPKIT_VERSION << "\n";
+    return kExitOk;
+  }
+  const std::string command = args[0];
+  args.erase(args.begin());
+  try {
+    if (command == "robot") return runRobotCommand(args);
+    std::cerr << "rmpkit: error: unknown command '" << command << "'; expected 'robot'\n\n" << kUsage;
+    return kExitBadInput;
+  } catch (const UsageError& error) {
+    std::cerr << "rmpkit " << command << ": error: " << error.what() << "\n";
+    return kExitBadInput;
+  } catch (const rmpkit::Error& error) {
+    std::cerr << error.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& error) {
+    std::cerr << "rmpkit " << command << ": internal error: " << error.what() << "\n";
+    return kExitInternal;
+  }
+}

@@ -1,0 +1,38 @@
+// Error types and helpers for messages that name what was found and what was expected.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rmpkit {
+
+/// Base of every error rmpkit throws at set-up time (never inside a control step).
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A URDF or robot-model problem; the message names the file.
+class RobotModelError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A tree that cannot be built: wrong dimensions, children under a leaf, duplicate names.
+class TreeError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Levenshtein edit distance between two strings.
+std::size_t editDistance(const std::string& a, const std::string& b);
+
+/// Up to max_count candidates closest to name by edit distance, closest first.
+std::vector<std::string> nearestNames(const std::string& name, const std::vector<std::string>& candidates,
+                                      std::size_t max_count = 3);
+
+/// "'a', 'b' or 'c'" for a list of names.
+std::string quotedList(const std::vector<std::string>& names);
+
+}  // namespace rmpkit

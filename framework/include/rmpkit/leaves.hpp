@@ -1,0 +1,33 @@
+// Leaf policies every tree can use without plugins. The policy library proper comes as plugins.
+#pragma once
+
+#include "rmpkit/rmp.hpp"
+
+namespace rmpkit {
+
+/// Spring-damper attractor: a = k_p (x_g − x) − k_d ẋ with constant metric M = m I.
+class SpringDamperLeaf : public LeafPolicy {
+ public:
+  /// goal in task units; k_p in 1/s^2 (> 0); k_d in 1/s (>= 0); m > 0 (metric scale).
+  SpringDamperLeaf(Eigen::VectorXd goal, double k_p, double k_d, double metric_scale);
+  int dim() const override { return static_cast<int>(goal_.size()); }
+  bool evaluate(const LeafInput& in, LeafOutput& out, Workspace*) const override;
+
+ private:
+  Eigen::VectorXd goal_;
+  double k_p_, k_d_, m_;
+};
+
+/// Damping: a = −η ẋ with M = w I, on a space of any dimension.
+class DampingLeaf : public LeafPolicy {
+ public:
+  /// eta in 1/s (>= 0); weight > 0 (metric scale).
+  DampingLeaf(double eta, double metric_scale);
+  int dim() const override { return kAnyDimension; }
+  bool evaluate(const LeafInput& in, LeafOutput& out, Workspace*) const override;
+
+ private:
+  double eta_, m_;
+};
+
+}  // namespace rmpkit

@@ -1,0 +1,45 @@
+#include "rmpkit/errors.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace rmpkit {
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  std::iota(row.begin(), row.end(), 0);
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      const std::size_t substitution = diagonal + (a[i - 1] == b[j - 1] ? 0 : 1);
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, substitution});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::vector<std::string> nearestNames(const std::string& name, const std::vector<std::string>& candidates,
+                                      std::size_t max_count) {
+  std::vector<std::pair<std::size_t, std::string>> scored;
+  scored.reserve(candidates.size());
+  for (const auto& candidate : candidates) scored.emplace_back(editDistance(name, candidate), candidate);
+  std::stable_sort(scored.begin(), scored.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<std::string> result;
+  for (std::size_t i = 0; i < scored.size() && i < max_count; ++i) result.push_back(scored[i].second);
+  return result;
+}
+
+std::string quotedList(const std::vector<std::string>& names) {
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) text += (i + 1 == names.size()) ? " or " : ", ";
+    text += "'" + names[i] + "'";
+  }
+  return text;
+}
+
+}  // namespace rmpkit
