@@ -6,6 +6,7 @@ add_library(rmpkit_core SHARED
   src/lie.cpp
   src/rmp.cpp
   src/robot_model.cpp
+  src/symmetric_eigen.cpp
   src/task_maps.cpp
   src/tree.cpp
 )

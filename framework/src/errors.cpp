@@ -23,14 +23,30 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 
 std::vector<std::string> nearestNames(const std::string& name, const std::vector<std::string>& candidates,
                                       std::size_t max_count) {
+  // Close in edit distance, or containing what was typed (a prefix of a longer name counts as close).
+  const std::size_t threshold = std::max<std::size_t>(2, name.size() / 3);
   std::vector<std::pair<std::size_t, std::string>> scored;
   scored.reserve(candidates.size());
-  for (const auto& candidate : candidates) scored.emplace_back(editDistance(name, candidate), candidate);
+  for (const auto& candidate : candidates) {
+    std::size_t score = editDistance(name, candidate);
+    if (!name.empty() && candidate.find(name) != std::string::npos) score = std::min<std::size_t>(score, 1);
+    if (score <= threshold) scored.emplace_back(score, candidate);
+  }
   std::stable_sort(scored.begin(), scored.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   std::vector<std::string> result;
   for (std::size_t i = 0; i < scored.size() && i < max_count; ++i) result.push_back(scored[i].second);
   return result;
+}
+
+std::string suggestionNote(const std::string& name, const std::vector<std::string>& candidates, const char* what) {
+  const auto near = nearestNames(name, candidates);
+  if (!near.empty()) return "\n  note: did you mean " + quotedList(near) + "?";
+  std::string note = std::string("\n  note: ") + what + " are: ";
+  const std::size_t shown = std::min<std::size_t>(candidates.size(), 12);
+  for (std::size_t i = 0; i < shown; ++i) note += (i ? ", " : "") + candidates[i];
+  if (candidates.size() > shown) note += ", ... (" + std::to_string(candidates.size()) + " in all)";
+  return note;
 }
 
 std::string quotedList(const std::vector<std::string>& names) {

@@ -89,7 +89,7 @@ std::vector<std::string> precheckUrdf(const std::string& xml, const std::string&
       continue;
     }
     if (!link_names.insert(name).second) errors.push_back(where(link) + "link '" + name + "' is defined twice");
-    link_list.push_back(name);
+    else link_list.push_back(name);
   }
   if (link_list.empty()) errors.push_back(where(robot) + "the robot has no <link>");
 
@@ -124,9 +124,7 @@ std::vector<std::string> precheckUrdf(const std::string& xml, const std::string&
       if (link_names.count(link) == 0) {
         std::string message = where(element) + "joint '" + name + "' names " + role + " link '" + link +
                               "', which does not exist";
-        const auto near = nearestNames(link, link_list);
-        if (!near.empty()) message += "\n  note: did you mean " + quotedList(near) + "?";
-        errors.push_back(message);
+        errors.push_back(message + suggestionNote(link, link_list, "the links"));
       }
       if (std::string(role) == "child") {
         auto [it, inserted] = parent_of_child.emplace(link, name);
@@ -388,16 +386,16 @@ int RobotModel::linkIndex(const std::string& name) const {
   if (auto index = findLink(name)) return *index;
   std::vector<std::string> names;
   for (const auto& link : links_) names.push_back(link.name);
-  throw RobotModelError(source_file_ + ": error: robot '" + name_ + "' has no frame '" + name +
-                        "'\n  note: did you mean " + quotedList(nearestNames(name, names)) + "?");
+  throw RobotModelError(source_file_ + ": error: robot '" + name_ + "' has no frame '" + name + "'" +
+                        suggestionNote(name, names, "its frames"));
 }
 
 int RobotModel::jointIndex(const std::string& name) const {
   if (auto index = findJoint(name)) return *index;
   std::vector<std::string> names;
   for (const auto& joint : joints_) names.push_back(joint.name);
-  throw RobotModelError(source_file_ + ": error: robot '" + name_ + "' has no joint '" + name +
-                        "'\n  note: did you mean " + quotedList(nearestNames(name, names)) + "?");
+  throw RobotModelError(source_file_ + ": error: robot '" + name_ + "' has no joint '" + name + "'" +
+                        suggestionNote(name, names, "its joints"));
 }
 
 std::vector<std::string> RobotModel::configurationNames() const {

@@ -1,5 +1,7 @@
 #include "rmpkit/tree.hpp"
 
+#include "rmpkit/symmetric_eigen.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -144,11 +146,13 @@ TreeData RmpTree::createData() const {
     const TreeNode& node = nodes_[i];
     data.weight_[i] = node.initial.weight;
     data.enabled_[i] = node.initial.enabled ? 1 : 0;
-    data.x_[i] = Eigen::VectorXd::Zero(node.position_dim);
-    data.xd_[i] = Eigen::VectorXd::Zero(node.dim);
+    if (node.kind != TreeNode::Kind::Leaf) {  // a leaf reads its parent's x and ẋ
+      data.x_[i] = Eigen::VectorXd::Zero(node.position_dim);
+      data.xd_[i] = Eigen::VectorXd::Zero(node.dim);
+    }
     data.f_[i] = Eigen::VectorXd::Zero(node.dim);
     data.M_[i] = Eigen::MatrixXd::Zero(node.dim, node.dim);
-    if (node.parent >= 0) {
+    if (node.kind == TreeNode::Kind::TaskMap) {
       const int parent_dim = nodes_[node.parent].dim;
       data.J_[i] = Eigen::MatrixXd::Zero(node.dim, parent_dim);
       data.Jdot_yd_[i] = Eigen::VectorXd::Zero(node.dim);
@@ -169,6 +173,8 @@ TreeData RmpTree::createData() const {
   data.regularized_ = Eigen::MatrixXd::Zero(nv, nv);
   data.llt_ = Eigen::LLT<Eigen::MatrixXd>(nv);
   data.eigen_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(nv);
+  data.eigenvectors_ = Eigen::MatrixXd::Zero(nv, nv);
+  data.eigenvalues_ = Eigen::VectorXd::Zero(nv);
   return data;
 }
 
@@ -254,6 +260,13 @@ void RmpTree::pullback(TreeData& data) const {
     if (status[i] != NodeStatus::Active) continue;
     const NodeId p = node.parent;
     const double alpha = data.weight_[i];
+    if (node.kind == TreeNode::Kind::Leaf) {
+      // A leaf acts on its parent's space itself: no map, no Jacobian, no curvature.
+      data.f_[p].noalias() += alpha * data.f_[i];
+      data.M_[p].noalias() += alpha * data.M_[i];
+      if (p != 0 && status[p] == NodeStatus::NoContribution) status[p] = NodeStatus::Active;
+      continue;
+    }
     Eigen::VectorXd& f_child = data.f_tmp_[i];
     f_child = data.f_[i];
     if (options_.curvature_terms) f_child.noalias() -= data.M_[i] * data.Jdot_yd_[i];
@@ -296,14 +309,14 @@ void RmpTree::resolve(TreeData& data) const {
     // Pseudo-inverse of the unregularised metric: drop the directions no leaf cares about.
     report.used_pseudo_inverse = true;
     data.regularized_ = 0.5 * (data.M_[0] + data.M_[0].transpose());
-    data.eigen_.compute(data.regularized_, Eigen::ComputeEigenvectors);
-    if (data.eigen_.info() != Eigen::Success) {
+    if (!data.regularized_.allFinite() ||
+        symmetricEigenInPlace(data.regularized_, data.eigenvectors_, data.eigenvalues_) < 0) {
       data.qdd_.setZero();
       report.result_finite = false;
       return;
     }
-    const auto& values = data.eigen_.eigenvalues();
-    const auto& vectors = data.eigen_.eigenvectors();
+    const Eigen::VectorXd& values = data.eigenvalues_;
+    const Eigen::MatrixXd& vectors = data.eigenvectors_;
     const double largest = std::max(std::abs(values[0]), std::abs(values[n - 1]));
     const double threshold = options_.pinv_tolerance * largest;
     data.resolve_tmp_.noalias() = vectors.transpose() * data.f_[0];

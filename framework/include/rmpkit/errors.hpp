@@ -28,9 +28,12 @@ class TreeError : public Error {
 /// Levenshtein edit distance between two strings.
 std::size_t editDistance(const std::string& a, const std::string& b);
 
-/// Up to max_count candidates closest to name by edit distance, closest first.
+/// Up to max_count candidates close to name (edit distance <= max(2, |name|/3), or containing it), closest first.
 std::vector<std::string> nearestNames(const std::string& name, const std::vector<std::string>& candidates,
                                       std::size_t max_count = 3);
+
+/// "\n  note: did you mean ...?" with the nearest names, or "\n  note: <what> are: ..." listing them when none is near.
+std::string suggestionNote(const std::string& name, const std::vector<std::string>& candidates, const char* what);
 
 /// "'a', 'b' or 'c'" for a list of names.
 std::string quotedList(const std::vector<std::string>& names);

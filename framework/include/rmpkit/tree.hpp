@@ -39,9 +39,12 @@ struct TreeOptions {
 
 /// Options of one node when it is added.
 struct NodeOptions {
-  double weight = 1.0;   ///< α ≥ 0, scales the node's metric as it is pulled back
-  bool enabled = true;   ///< a disabled node and its subtree are skipped
-  std::string type;      ///< a label for listings (the plugin id when loaded from YAML)
+  /// Weight α ≥ 0, enabled flag and listing label.
+  NodeOptions(double weight_ = 1.0, bool enabled_ = true, std::string type_ = {})
+      : weight(weight_), enabled(enabled_), type(std::move(type_)) {}
+  double weight;     ///< α ≥ 0, scales the node's metric as it is pulled back
+  bool enabled;      ///< a disabled node and its subtree are skipped
+  std::string type;  ///< a label for listings (the plugin id when loaded from YAML)
 };
 
 /// One node of the tree model.
@@ -95,13 +98,13 @@ class TreeData {
   /// Enables or disables a node and its subtree.
   void setEnabled(NodeId id, bool enabled) { enabled_[id] = enabled ? 1 : 0; }
 
-  /// Node coordinates x after the last pushforward.
+  /// Coordinates x of the root or a task-map node after the last pushforward (empty for leaves).
   const Eigen::VectorXd& x(NodeId id) const { return x_[id]; }
-  /// Node velocity ẋ after the last pushforward.
+  /// Velocity ẋ of the root or a task-map node after the last pushforward (empty for leaves).
   const Eigen::VectorXd& xd(NodeId id) const { return xd_[id]; }
-  /// Jacobian of the edge into the node (child dim x parent dim).
+  /// Jacobian of the map into a task-map node (child dim x parent dim; empty for leaves and the root).
   const Eigen::MatrixXd& J(NodeId id) const { return J_[id]; }
-  /// Curvature term J̇ẏ of the edge into the node.
+  /// Curvature term J̇ẏ of the map into a task-map node (empty for leaves and the root).
   const Eigen::VectorXd& JdotYd(NodeId id) const { return Jdot_yd_[id]; }
   /// The node's RMP in natural form after the last pullback (unweighted: α is applied by its parent).
   const Eigen::VectorXd& f(NodeId id) const { return f_[id]; }
@@ -134,7 +137,9 @@ class TreeData {
   Eigen::VectorXd qdd_, resolve_tmp_;
   Eigen::MatrixXd regularized_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;  // eigenvalues only (Exact condition estimate)
+  Eigen::MatrixXd eigenvectors_;                           // pseudo-inverse fallback
+  Eigen::VectorXd eigenvalues_;
   ResolveReport report_;
 };
 

@@ -1,0 +1,34 @@
+# Framework tests (Catch2 v2). Plugin tests live next to their plugin.
+find_package(Catch2 2 REQUIRED)
+find_package(orocos_kdl REQUIRED)
+include(Catch)
+
+# Test binaries find robots/ and the CLI through these definitions.
+set(RMPKIT_TEST_DEFINITIONS
+  RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RMPKIT_CLI="$<TARGET_FILE:rmpkit>")
+
+add_library(rmpkit_test_support STATIC support/test_support.cpp support/allocation_counter.cpp support/task_map_check.cpp)
+target_include_directories(rmpkit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rmpkit_test_support PUBLIC rmpkit_core Catch2::Catch2)
+target_compile_definitions(rmpkit_test_support PUBLIC ${RMPKIT_TEST_DEFINITIONS})
+
+# orocos KDL is a test-only oracle; its CMake config gives variables, so wrap them in a target here.
+add_library(rmpkit_kdl_oracle INTERFACE)
+target_include_directories(rmpkit_kdl_oracle INTERFACE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(rmpkit_kdl_oracle INTERFACE ${orocos_kdl_LIBRARIES})
+
+add_executable(rmpkit_tests
+  main.cpp
+  test_allocation.cpp
+  test_cli_robot.cpp
+  test_kdl_oracle.cpp
+  test_kinematics.cpp
+  test_lie.cpp
+  test_robot_model.cpp
+  test_task_maps.cpp
+  test_tree.cpp
+)
+target_link_libraries(rmpkit_tests PRIVATE rmpkit_test_support rmpkit_kdl_oracle urdfdom::urdfdom_model)
+add_dependencies(rmpkit_tests rmpkit)
+catch_discover_tests(rmpkit_tests TEST_PREFIX "core: ")

@@ -1,0 +1,34 @@
+// Finite-difference check of a task map: J against dx/dt along each velocity direction, J̇ẏ against d(Jẏ)/dt.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "rmpkit/kinematics.hpp"
+#include "rmpkit/rmp.hpp"
+
+namespace rmpkit::test {
+
+/// Result of one check: the largest relative errors found.
+struct MapCheckResult {
+  bool evaluated = false;       ///< evaluate() returned true at the base point
+  double jacobian_error = 0.0;  ///< ‖J − J_fd‖ / max(‖J_fd‖, 1)
+  double curvature_error = 0.0; ///< ‖J̇ẏ − fd‖ / max(‖fd‖, 1)
+  double velocity_error = 0.0;  ///< ‖ẋ − J ẏ‖ / max(‖ẋ‖, 1)
+  std::string describe() const;
+};
+
+/// Moves the parent coordinates y along velocity w for time dt (y ⊕ w dt).
+using ParentIntegrator = std::function<Eigen::VectorXd(const Eigen::VectorXd& y, const Eigen::VectorXd& w, double dt)>;
+
+/// Checks a map below a vector-space parent (y + w dt).
+MapCheckResult checkMapOnVectorSpace(const TaskMap& map, const Eigen::VectorXd& y, const Eigen::VectorXd& yd,
+                                     double step = 1e-6);
+
+/// Checks a map hanging below a robot's root at (q, v); kinematics are recomputed at each perturbed state.
+MapCheckResult checkMapOnRobot(const TaskMap& map, const RobotModel& robot, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& v, double step = 1e-6);
+
+}  // namespace rmpkit::test

@@ -1,0 +1,87 @@
+#include "support/test_support.hpp"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+namespace rmpkit::test {
+
+std::string sourcePath(const std::string& relative) { return std::string(RMPKIT_SOURCE_DIR) + "/" + relative; }
+
+std::shared_ptr<const RobotModel> loadRobot(const std::string& relative, const RobotLoadOptions& options) {
+  return std::make_shared<const RobotModel>(RobotModel::fromUrdfFile(sourcePath("robots/" + relative), options));
+}
+
+std::string allJointTypesUrdf() {
+  return R"(<?xml version="1.0"?>
+<robot name="all_joint_types">
+  <link name="base"/>
+  <link name="a"/><link name="b"/><link name="c"/><link name="d"/><link name="e"/><link name="tip"/>
+  <link name="side"/>
+  <joint name="j_revolute" type="revolute">
+    <parent link="base"/><child link="a"/>
+    <origin xyz="0.1 -0.2 0.3" rpy="0.3 -0.2 0.5"/><axis xyz="0.2 1 0.4"/>
+    <limit lower="-2" upper="2" effort="10" velocity="3"/>
+  </joint>
+  <joint name="j_prismatic" type="prismatic">
+    <parent link="a"/><child link="b"/>
+    <origin xyz="0.4 0.1 0" rpy="-0.4 0.1 0.2"/><axis xyz="1 0.3 -0.5"/>
+    <limit lower="-0.5" upper="0.5" effort="10" velocity="1"/>
+  </joint>
+  <joint name="j_continuous" type="continuous">
+    <parent link="b"/><child link="c"/>
+    <origin xyz="0 0.3 0.2" rpy="0.7 0 -0.3"/><axis xyz="0 0 1"/>
+  </joint>
+  <joint name="j_floating" type="floating">
+    <parent link="c"/><child link="d"/>
+    <origin xyz="0.2 0 0.1" rpy="0 0.5 0"/>
+  </joint>
+  <joint name="j_fixed" type="fixed">
+    <parent link="d"/><child link="e"/>
+    <origin xyz="0.05 0.1 -0.2" rpy="0.1 0.2 0.3"/>
+  </joint>
+  <joint name="j_last" type="revolute">
+    <parent link="e"/><child link="tip"/>
+    <origin xyz="0.3 0 0" rpy="0 0 0.4"/><axis xyz="1 -1 0"/>
+    <limit lower="-3" upper="3" effort="10" velocity="3"/>
+  </joint>
+  <joint name="j_side" type="revolute">
+    <parent link="a"/><child link="side"/>
+    <origin xyz="0 0.2 0" rpy="0 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="-1" upper="1" effort="10" velocity="3"/>
+  </joint>
+</robot>
+)";
+}
+
+Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::normal_distribution<double> normal;
+  Eigen::VectorXd q = model.neutralConfiguration();
+  for (const auto& joint : model.joints()) {
+    if (joint.nq == 1) {
+      const double lo = std::isfinite(joint.limits.lower) ? joint.limits.lower : -M_PI;
+      const double hi = std::isfinite(joint.limits.upper) ? joint.limits.upper : M_PI;
+      q[joint.q_index] = lo + (hi - lo) * 0.5 * (unit(rng) + 1.0);
+    } else if (joint.type == JointType::Floating) {
+      for (int k = 0; k < 3; ++k) q[joint.q_index + k] = unit(rng);
+      Eigen::Vector4d quaternion(normal(rng), normal(rng), normal(rng), normal(rng));
+      q.segment<4>(joint.q_index + 3) = quaternion.normalized();
+    }
+  }
+  return q;
+}
+
+Eigen::VectorXd randomVelocity(const RobotModel& model, std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> unit(-scale, scale);
+  Eigen::VectorXd v(model.nv());
+  for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = unit(rng);
+  return v;
+}
+
+bool relativelyClose(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double tolerance, double floor) {
+  if (a.rows() != b.rows() || a.cols() != b.cols()) return false;
+  return (a - b).norm() <= tolerance * std::max(b.norm(), floor);
+}
+
+}  // namespace rmpkit::test

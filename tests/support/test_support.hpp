@@ -1,0 +1,31 @@
+// Helpers shared by the framework tests: robots, random states, finite differences, comparisons.
+#pragma once
+
+#include <memory>
+#include <random>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "rmpkit/robot_model.hpp"
+
+namespace rmpkit::test {
+
+/// Absolute path of a file below the source tree (robots/..., tests/...).
+std::string sourcePath(const std::string& relative);
+
+/// The robot at robots/<relative>, loaded once per call.
+std::shared_ptr<const RobotModel> loadRobot(const std::string& relative, const RobotLoadOptions& options = {});
+
+/// A URDF that exercises every joint type, a floating joint in mid-chain and tilted axes.
+std::string allJointTypesUrdf();
+
+/// Uniform configuration inside bounded limits ([-pi, pi] for unbounded ones); random poses for floating joints.
+Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng);
+/// Velocity with entries uniform in [-scale, scale].
+Eigen::VectorXd randomVelocity(const RobotModel& model, std::mt19937& rng, double scale = 1.0);
+
+/// ‖a − b‖ <= tolerance · max(‖b‖, floor) (Frobenius norms): a relative comparison that survives b = 0.
+bool relativelyClose(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double tolerance, double floor = 1.0);
+
+}  // namespace rmpkit::test

@@ -1,0 +1,92 @@
+// The control step allocates nothing: heap allocations are counted over 1000 steps of realistic trees.
+#include <limits>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "rmpkit/leaves.hpp"
+#include "rmpkit/task_maps.hpp"
+#include "rmpkit/tree.hpp"
+#include "support/allocation_counter.hpp"
+#include "support/test_support.hpp"
+
+using namespace rmpkit;
+
+namespace {
+
+class NaNLeaf : public LeafPolicy {
+ public:
+  int dim() const override { return kAnyDimension; }
+  bool evaluate(const LeafInput&, LeafOutput& out, Workspace*) const override {
+    out.f.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return true;
+  }
+};
+
+std::size_t allocationsOver(const RmpTree& tree, TreeData& data, const RobotModel& robot, int steps, unsigned seed) {
+  std::mt19937 rng(seed);
+  Eigen::VectorXd q = test::randomConfiguration(robot, rng);
+  Eigen::VectorXd v = test::randomVelocity(robot, rng, 0.5);
+  tree.step(data, q, v, 0.0);  // warm-up outside the count
+  const double dt = 0.002;
+  test::startCountingAllocations();
+  for (int k = 0; k < steps; ++k) {
+    const Eigen::VectorXd& qdd = tree.step(data, q, v, k * dt);
+    v += dt * qdd;
+    robot.integrate(q, v, dt, q);
+  }
+  return test::stopCountingAllocations();
+}
+
+}  // namespace
+
+TEST_CASE("the allocation counter sees allocations", "[allocation]") {
+  static std::vector<double>* volatile vector_sink = nullptr;
+  test::startCountingAllocations();
+  vector_sink = new std::vector<double>(100);
+  Eigen::VectorXd eigen_vector = Eigen::VectorXd::Random(50);
+  const std::size_t count = test::stopCountingAllocations();
+  CHECK(eigen_vector.size() == 50);
+  delete vector_sink;
+  CHECK(count >= 3);  // the std::vector object, its buffer, the Eigen buffer
+}
+
+TEST_CASE("1000 control steps of a Panda tree allocate nothing", "[allocation]") {
+  const auto robot = test::loadRobot("panda/panda.urdf");
+  for (auto estimate : {ConditionEstimate::CholeskyDiagonal, ConditionEstimate::Exact}) {
+    for (double max_condition : {1e12, 1.0}) {  // 1.0 forces the pseudo-inverse path every step
+      TreeOptions options;
+      options.condition_estimate = estimate;
+      options.max_condition = max_condition;
+      RmpTree tree(robot, options);
+      const NodeId hand = tree.addTaskMap(tree.root(), "hand",
+                                          std::make_shared<LinkPointMap>(*robot, "panda_hand_tcp", Eigen::Vector3d::Zero()));
+      tree.addLeaf(hand, "reach", std::make_shared<SpringDamperLeaf>(Eigen::Vector3d(0.4, 0.2, 0.5), 10.0, 5.0, 1.0));
+      const NodeId obstacle = tree.addTaskMap(hand, "obstacle",
+                                              std::make_shared<DistanceToPointMap>(Eigen::Vector3d(0.5, 0.0, 0.3)));
+      tree.addLeaf(obstacle, "keep_away", std::make_shared<SpringDamperLeaf>(Eigen::VectorXd::Constant(1, 0.3), 2.0, 1.0, 0.5));
+      tree.addLeaf(hand, "broken", std::make_shared<NaNLeaf>());
+      const NodeId joints = tree.addTaskMap(tree.root(), "joints",
+                                            std::make_shared<JointSubsetMap>(*robot, JointSubsetMap::allSingleDofJoints(*robot)));
+      tree.addLeaf(joints, "damping", std::make_shared<DampingLeaf>(2.0, 0.1));
+      tree.addLeaf(tree.root(), "posture", std::make_shared<SpringDamperLeaf>(Eigen::VectorXd::Zero(7), 1.0, 2.0, 0.05));
+      TreeData data = tree.createData();
+      INFO("estimate " << static_cast<int>(estimate) << " max_condition " << max_condition);
+      CHECK(allocationsOver(tree, data, *robot, 1000, 51) == 0);
+      CHECK(data.faultCount(*tree.findNode("/hand/broken")) == 1001);
+      CHECK(data.acceleration().allFinite());
+      CHECK(data.resolveReport().used_pseudo_inverse == (max_condition == 1.0));
+    }
+  }
+}
+
+TEST_CASE("1000 control steps of the free-flying robot allocate nothing", "[allocation][floating]") {
+  const auto robot = test::loadRobot("free_flyer/inspection_drone.urdf");
+  RmpTree tree(robot);
+  const NodeId tip = tree.addTaskMap(tree.root(), "tip",
+                                     std::make_shared<LinkPointMap>(*robot, "tool_tip", Eigen::Vector3d::Zero()));
+  tree.addLeaf(tip, "reach", std::make_shared<SpringDamperLeaf>(Eigen::Vector3d(1.0, 0.5, 1.5), 10.0, 5.0, 1.0));
+  tree.addLeaf(tree.root(), "damping", std::make_shared<DampingLeaf>(1.0, 0.1));
+  TreeData data = tree.createData();
+  CHECK(allocationsOver(tree, data, *robot, 1000, 52) == 0);
+}

@@ -1,0 +1,228 @@
+// URDF parsing: the model's layout, collision bodies, and every error message by its text.
+#include <cstdio>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include "rmpkit/robot_model.hpp"
+#include "support/test_support.hpp"
+
+using namespace rmpkit;
+
+namespace {
+
+/// Runs f while stderr goes to a temporary file; returns what was written to stderr.
+template <typename F>
+std::string captureStderr(F&& f) {
+  std::fflush(stderr);
+  char path[] = "/tmp/rmpkit_stderr_XXXXXX";
+  const int file = mkstemp(path);
+  const int saved = dup(2);
+  dup2(file, 2);
+  try {
+    f();
+  } catch (...) {
+    std::fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    close(file);
+    unlink(path);
+    throw;
+  }
+  std::fflush(stderr);
+  dup2(saved, 2);
+  close(saved);
+  std::string text;
+  char buffer[4096];
+  lseek(file, 0, SEEK_SET);
+  ssize_t n;
+  while ((n = read(file, buffer, sizeof buffer)) > 0) text.append(buffer, static_cast<std::size_t>(n));
+  close(file);
+  unlink(path);
+  return text;
+}
+
+std::string robotWith(const std::string& body) {
+  return "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n" + body + "</robot>\n";
+}
+
+const char* kTwoLinks = "  <link name=\"base\"/>\n  <link name=\"arm\"/>\n";
+
+}  // namespace
+
+TEST_CASE("the Panda model has the published layout and limits", "[robot]") {
+  const auto robot = test::loadRobot("panda/panda.urdf");
+  CHECK(robot->name() == "panda");
+  CHECK(robot->nq() == 7);
+  CHECK(robot->nv() == 7);
+  CHECK_FALSE(robot->hasFloatingJoint());
+  const Joint& j4 = robot->joints()[robot->jointIndex("panda_joint4")];
+  CHECK(j4.type == JointType::Revolute);
+  CHECK(j4.limits.lower == -3.0718);
+  CHECK(j4.limits.upper == -0.0698);
+  CHECK(j4.limits.velocity == 2.175);
+  CHECK(robot->velocityLimits()[6] == 2.61);
+  CHECK(robot->configurationNames().front() == "panda_joint1");
+  // Collision bodies are primitives only, every link of the arm has some.
+  for (const auto& body : robot->collisionBodies()) CHECK(body.shape != CollisionBody::Shape::Mesh);
+  for (int k = 1; k <= 7; ++k) {
+    const int link = robot->linkIndex("panda_link" + std::to_string(k));
+    int count = 0;
+    for (const auto& body : robot->collisionBodies()) count += body.link == link;
+    CHECK(count > 0);
+  }
+}
+
+TEST_CASE("the free-flying robot has a floating base and a tool tip", "[robot][floating]") {
+  const auto robot = test::loadRobot("free_flyer/inspection_drone.urdf");
+  CHECK(robot->hasFloatingJoint());
+  CHECK(robot->nq() == 7);
+  CHECK(robot->nv() == 6);
+  CHECK(robot->velocityNames() == std::vector<std::string>{"base_free/vx", "base_free/vy", "base_free/vz",
+                                                           "base_free/wx", "base_free/wy", "base_free/wz"});
+  CHECK(robot->findLink("tool_tip").has_value());
+}
+
+TEST_CASE("collision elements of every shape are parsed with their sizes and origins", "[robot]") {
+  const std::string xml = robotWith(R"(  <link name="base">
+    <collision name="ball"><origin xyz="0 0 0.1"/><geometry><sphere radius="0.2"/></geometry></collision>
+    <collision><origin xyz="1 2 3" rpy="0 0 1.5707963267948966"/><geometry><box size="0.1 0.2 0.3"/></geometry></collision>
+    <collision><geometry><cylinder radius="0.05" length="0.4"/></geometry></collision>
+    <collision><geometry><mesh filename="meshes/part.stl" scale="2 2 2"/></geometry></collision>
+  </link>
+)");
+  const RobotModel model = RobotModel::fromUrdfString(xml, "/data/robots/r.urdf");
+  const auto& bodies = model.collisionBodies();
+  REQUIRE(bodies.size() == 4);
+  CHECK(bodies[0].name == "ball");
+  CHECK(bodies[0].shape == CollisionBody::Shape::Sphere);
+  CHECK(bodies[0].radius == 0.2);
+  CHECK(bodies[0].origin.t.z() == 0.1);
+  CHECK(bodies[1].name == "base/collision_1");
+  CHECK(bodies[1].box_size == Eigen::Vector3d(0.1, 0.2, 0.3));
+  CHECK((bodies[1].origin.R * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm() < 1e-12);
+  CHECK(bodies[2].shape == CollisionBody::Shape::Cylinder);
+  CHECK(bodies[2].length == 0.4);
+  CHECK(bodies[3].mesh_filename == "meshes/part.stl");
+  CHECK(bodies[3].mesh_path == "/data/robots/meshes/part.stl");
+  CHECK(bodies[3].mesh_scale == Eigen::Vector3d(2, 2, 2));
+}
+
+TEST_CASE("a missing URDF file is named", "[robot][errors]") {
+  REQUIRE_THROWS_WITH(RobotModel::fromUrdfFile("/nonexistent/robot.urdf"),
+                      "/nonexistent/robot.urdf: error: cannot read URDF: the file does not exist");
+  REQUIRE_THROWS_WITH(RobotModel::fromUrdfFile(test::sourcePath("robots")),
+                      Catch::EndsWith("robots: error: cannot read URDF: this is a directory, expected a .urdf file"));
+}
+
+TEST_CASE("malformed XML gives its line and column", "[robot][errors]") {
+  const std::string xml = "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"base\">\n</robot>\n";
+  REQUIRE_THROWS_WITH(RobotModel::fromUrdfString(xml, "bad.urdf"),
+                      "bad.urdf:4:1: error: malformed XML: Error reading end tag.");
+}
+
+TEST_CASE("a root element other than <robot> is refused", "[robot][errors]") {
+  REQUIRE_THROWS_WITH(RobotModel::fromUrdfString("<world name=\"w\"/>", "w.urdf"),
+                      "w.urdf:1:1: error: the root element is <world>, expected <robot>");
+}
+
+TEST_CASE("a joint naming a missing link is located, with the nearest names", "[robot][errors]") {
+  const std::string xml = robotWith(std::string(kTwoLinks) + R"(  <joint name="j" type="fixed">
+    <parent link="base"/>
+    <child link="armm"/>
+  </joint>
+)");
+  REQUIRE_THROWS_WITH(RobotModel::fromUrdfString(xml, "robot.urdf"),
+                      "robot.urdf:7:5: error: joint 'j' names child link 'armm', which does not exist\n"
+                      "  note: did you mean 'arm'?");
+}
+
+TEST_CASE("every problem of a URDF is reported at once", "[robot][errors]") {
+  const std::string xml = robotWith(std::string(kTwoLinks) + R"(  <joint name="spin" type="revolute">
+    <parent link="base"/><child link="arm"/>
+  </joint>
+  <joint name="slide" type="prismatic">
+    <parent link="base"/><child link="tip"/>
+    <limit lower="1" upper="-1" effort="1" velocity="1"/>
+  </joint>
+  <joint name="flat" type="planar">
+    <parent link="bse"/><child link="arm"/>
+  </joint>
+  <link name="arm"/>
+)");
+  try {
+    RobotModel::fromUrdfString(xml, "many.urdf");
+    FAIL("expected an error");
+  } catch (const RobotModelError& error) {
+    const std::string text = error.what();
+    CHECK_THAT(text, Catch::Contains("many.urdf:5:3: error: joint 'spin' is revolute but has no <limit>; expected "
+                                     "<limit lower=\"...\" upper=\"...\" effort=\"...\" velocity=\"...\"/>"));
+    CHECK_THAT(text, Catch::Contains("many.urdf:9:26: error: joint 'slide' names child link 'tip', which does not exist"));
+    CHECK_THAT(text, Catch::Contains("many.urdf:10:5: error: joint 'slide': limit lower 1 is not below upper -1"));
+    CHECK_THAT(text, Catch::Contains("many.urdf:12:3: error: joint 'flat': type 'planar' is not supported"));
+    CHECK_THAT(text, Catch::Contains("many.urdf:13:5: error: joint 'flat' names parent link 'bse'"));
+    CHECK_THAT(text, Catch::Contains("many.urdf:13:25: error: link 'arm' is the child of both joint 'spin' and joint 'flat'"));
+    CHECK_THAT(text, Catch::Contains("many.urdf:15:3: error: link 'arm' is defined twice"));
+  }
+}
+
+TEST_CASE("a zero joint axis and unsupported mimic joints are refused", "[robot][errors]") {
+  const std::string xml = robotWith(std::string(kTwoLinks) + R"(  <link name="c"/>
+  <joint name="j" type="continuous">
+    <parent link="base"/><child link="arm"/><axis xyz="0 0 0"/>
+  </joint>
+  <joint name="m" type="continuous">
+    <parent link="base"/><child link="c"/><mimic joint="j"/>
+  </joint>
+)");
+  try {
+    RobotModel::fromUrdfString(xml, "axis.urdf");
+    FAIL("expected an error");
+  } catch (const RobotModelError& error) {
+    CHECK_THAT(error.what(), Catch::Contains("axis.urdf:7:45: error: joint 'j': axis '0 0 0' is not a non-zero vector of 3 numbers"));
+    CHECK_THAT(error.what(), Catch::Contains("axis.urdf:10:43: error: joint 'm': <mimic> joints are not supported"));
+  }
+}
+
+TEST_CASE("urdfdom's own complaint is captured into the message, not printed", "[robot][errors]") {
+  // Passes our checks but not urdfdom's: an origin with two numbers.
+  const std::string xml = robotWith(std::string(kTwoLinks) + R"(  <joint name="j" type="fixed">
+    <parent link="base"/><child link="arm"/><origin xyz="0 1"/>
+  </joint>
+)");
+  std::string message;
+  const std::string printed = captureStderr([&] {
+    try {
+      RobotModel::fromUrdfString(xml, "origin.urdf");
+    } catch (const RobotModelError& error) {
+      message = error.what();
+    }
+  });
+  CHECK(printed.empty());
+  CHECK_THAT(message, Catch::StartsWith("origin.urdf: error: urdfdom rejected the URDF\n  note: urdfdom says: "));
+  CHECK_THAT(message, Catch::Contains("j"));
+}
+
+TEST_CASE("asking for an unknown frame names the file and the nearest frames", "[robot][errors]") {
+  const auto robot = test::loadRobot("panda/panda.urdf");
+  REQUIRE_THROWS_WITH(robot->linkIndex("panda_hand"),
+                      Catch::EndsWith("/robots/panda/panda.urdf: error: robot 'panda' has no frame 'panda_hand'\n"
+                                      "  note: did you mean 'panda_hand_tcp'?"));
+  REQUIRE_THROWS_WITH(robot->linkIndex("gripper"),
+                      Catch::EndsWith("panda.urdf: error: robot 'panda' has no frame 'gripper'\n"
+                                      "  note: its frames are: panda_link0, panda_link1, panda_link2, panda_link3, "
+                                      "panda_link4, panda_link5, panda_link6, panda_link7, panda_link8, panda_hand_tcp"));
+}
+
+TEST_CASE("integrate and checkState", "[robot]") {
+  const auto robot = test::loadRobot("panda/panda.urdf");
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(7), out(7);
+  robot->integrate(q, Eigen::VectorXd::Ones(7), 0.5, out);
+  CHECK(out == Eigen::VectorXd::Constant(7, 0.5));
+  REQUIRE_THROWS_WITH(robot->checkState(Eigen::VectorXd::Zero(6), Eigen::VectorXd::Zero(7)),
+                      Catch::StartsWith("configuration has 6 values, expected nq = 7 for robot 'panda' ("));
+  Eigen::VectorXd nan_v = Eigen::VectorXd::Zero(7);
+  nan_v[2] = std::nan("");
+  REQUIRE_THROWS_WITH(robot->checkState(q, nan_v), Catch::StartsWith("velocity is not finite for robot 'panda'"));
+}
