@@ -22,3 +22,8 @@ set_target_properties(rmpkit_core PROPERTIES OUTPUT_NAME rmpkit)
 add_executable(rmpkit cli/main.cpp cli/robot_command.cpp)
 target_link_libraries(rmpkit PRIVATE rmpkit_core)
 target_compile_definitions(rmpkit PRIVATE RMPKIT_VERSION="${PROJECT_VERSION}")
+
+# Examples: trees built by hand in C++.
+add_executable(rmpkit_reach_by_hand examples/reach_by_hand.cpp)
+target_link_libraries(rmpkit_reach_by_hand PRIVATE rmpkit_core)
+target_compile_definitions(rmpkit_reach_by_hand PRIVATE RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,77 @@
+// Core costs: one kinematics pass per robot, frame Jacobian and J̇v reads, and one full control step.
+#include <random>
+
+#include <benchmark/benchmark.h>
+
+#include "rmpkit/kinematics.hpp"
+#include "rmpkit/leaves.hpp"
+#include "rmpkit/task_maps.hpp"
+#include "rmpkit/tree.hpp"
+
+using namespace rmpkit;
+
+namespace {
+
+std::shared_ptr<const RobotModel> robot(const std::string& file) {
+  return std::make_shared<const RobotModel>(
+      RobotModel::fromUrdfFile(std::string(RMPKIT_SOURCE_DIR) + "/robots/" + file));
+}
+
+Eigen::VectorXd someConfiguration(const RobotModel& model) {
+  Eigen::VectorXd q = model.neutralConfiguration();
+  for (const auto& joint : model.joints())
+    if (joint.nq == 1) q[joint.q_index] = 0.3 + 0.1 * joint.q_index;
+  return q;
+}
+
+void kinematicsPass(benchmark::State& state, const std::string& file) {
+  const auto model = robot(file);
+  Kinematics kinematics(*model);
+  const Eigen::VectorXd q = someConfiguration(*model);
+  const Eigen::VectorXd v = Eigen::VectorXd::Constant(model->nv(), 0.4);
+  for (auto _ : state) {
+    kinematics.update(q, v);
+    benchmark::DoNotOptimize(kinematics.linkPose(static_cast<int>(model->links().size()) - 1));
+  }
+}
+
+void frameJacobianAndJdot(benchmark::State& state, const std::string& file) {
+  const auto model = robot(file);
+  Kinematics kinematics(*model);
+  kinematics.update(someConfiguration(*model), Eigen::VectorXd::Constant(model->nv(), 0.4));
+  const int link = static_cast<int>(model->links().size()) - 1;
+  Eigen::MatrixXd J(6, model->nv());
+  for (auto _ : state) {
+    kinematics.frameJacobian(link, Eigen::Vector3d(0.01, 0.0, 0.02), J);
+    auto jdot = kinematics.frameJdotV(link, Eigen::Vector3d(0.01, 0.0, 0.02));
+    benchmark::DoNotOptimize(J.data());
+    benchmark::DoNotOptimize(jdot);
+  }
+}
+
+void pandaReachStep(benchmark::State& state, bool curvature) {
+  const auto model = robot("panda/panda.urdf");
+  TreeOptions options;
+  options.curvature_terms = curvature;
+  RmpTree tree(model, options);
+  const NodeId hand = tree.addTaskMap(tree.root(), "hand",
+                                      std::make_shared<LinkPointMap>(*model, "panda_hand_tcp", Eigen::Vector3d::Zero()));
+  tree.addLeaf(hand, "reach", std::make_shared<SpringDamperLeaf>(Eigen::Vector3d(0.4, 0.2, 0.4), 25.0, 10.0, 10.0));
+  const NodeId joints = tree.addTaskMap(tree.root(), "joints",
+                                        std::make_shared<JointSubsetMap>(*model, JointSubsetMap::allSingleDofJoints(*model)));
+  tree.addLeaf(joints, "damping", std::make_shared<DampingLeaf>(2.0, 0.05));
+  tree.addLeaf(tree.root(), "posture", std::make_shared<SpringDamperLeaf>(Eigen::VectorXd::Zero(7), 2.0, 3.0, 0.005));
+  TreeData data = tree.createData();
+  const Eigen::VectorXd q = someConfiguration(*model), v = Eigen::VectorXd::Constant(7, 0.4);
+  for (auto _ : state) benchmark::DoNotOptimize(tree.step(data, q, v, 0.0).data());
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(kinematicsPass, planar_3link, std::string("planar_3link/planar_3link.urdf"));
+BENCHMARK_CAPTURE(kinematicsPass, panda, std::string("panda/panda.urdf"));
+BENCHMARK_CAPTURE(kinematicsPass, free_flyer, std::string("free_flyer/inspection_drone.urdf"));
+BENCHMARK_CAPTURE(frameJacobianAndJdot, panda_tcp, std::string("panda/panda.urdf"));
+BENCHMARK_CAPTURE(frameJacobianAndJdot, free_flyer_tip, std::string("free_flyer/inspection_drone.urdf"));
+BENCHMARK_CAPTURE(pandaReachStep, curvature_on, true);
+BENCHMARK_CAPTURE(pandaReachStep, curvature_off, false);

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages rmpkit needs that are not installed yet (nothing if all are there).
+set -euo pipefail
+
+packages=(
+  cmake make g++ pkg-config
+  libeigen3-dev libboost-dev libyaml-cpp-dev
+  libfcl-dev libccd-dev liboctomap-dev
+  liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev libtinyxml-dev
+  catch2 libbenchmark-dev
+  liborocos-kdl-dev      # tests only: an independent kinematics oracle
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$package" 2>/dev/null || true)
+  [[ "$status" == "install ok installed" ]] || missing+=("$package")
+done
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "rmpkit: all ${#packages[@]} Debian packages are installed"
+  exit 0
+fi
+
+echo "rmpkit: installing ${#missing[@]} missing Debian packages: ${missing[*]}"
+sudo=()
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "rmpkit: error: not root and no sudo; install as root: apt-get install ${missing[*]}" >&2; exit 2; }
+  sudo=(sudo)
+fi
+"${sudo[@]}" apt-get update -q
+DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
