@@ -25,6 +25,9 @@ if(RMPKIT_WARNINGS_AS_ERRORS)
 endif()
 if(RMPKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12's -Wmaybe-uninitialized gives false positives inside libstdc++'s <regex> (used by Catch2)
+  # once ASan instruments it; the plain build keeps the warning.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -171,8 +171,8 @@ TreeData RmpTree::createData() const {
   data.qdd_ = Eigen::VectorXd::Zero(nv);
   data.resolve_tmp_ = Eigen::VectorXd::Zero(nv);
   data.regularized_ = Eigen::MatrixXd::Zero(nv, nv);
-  data.llt_ = Eigen::LLT<Eigen::MatrixXd>(nv);
-  data.eigen_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(nv);
+  data.llt_ = std::make_unique<Eigen::LLT<Eigen::MatrixXd>>(nv);
+  data.eigen_ = std::make_unique<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>>(nv);
   data.eigenvectors_ = Eigen::MatrixXd::Zero(nv, nv);
   data.eigenvalues_ = Eigen::VectorXd::Zero(nv);
   return data;
@@ -285,14 +285,14 @@ void RmpTree::resolve(TreeData& data) const {
   // Symmetrise: J^T M J is symmetric in exact arithmetic only.
   data.regularized_ = 0.5 * (data.M_[0] + data.M_[0].transpose());
   data.regularized_.diagonal().array() += options_.regularization;
-  data.llt_.compute(data.regularized_);
+  data.llt_->compute(data.regularized_);
   bool solved = false;
-  if (data.llt_.info() == Eigen::Success) {
-    const auto diagonal = data.llt_.matrixLLT().diagonal();
+  if (data.llt_->info() == Eigen::Success) {
+    const auto diagonal = data.llt_->matrixLLT().diagonal();
     double condition;
     if (options_.condition_estimate == ConditionEstimate::Exact) {
-      data.eigen_.compute(data.regularized_, Eigen::EigenvaluesOnly);
-      const auto& values = data.eigen_.eigenvalues();
+      data.eigen_->compute(data.regularized_, Eigen::EigenvaluesOnly);
+      const auto& values = data.eigen_->eigenvalues();
       condition = values[n - 1] / values[0];
     } else {
       const double ratio = diagonal.maxCoeff() / diagonal.minCoeff();
@@ -301,7 +301,7 @@ void RmpTree::resolve(TreeData& data) const {
     report.condition_number = condition;
     if (std::isfinite(condition) && condition > 0.0 && condition <= options_.max_condition) {
       data.qdd_ = data.f_[0];
-      data.llt_.solveInPlace(data.qdd_);
+      data.llt_->solveInPlace(data.qdd_);
       solved = true;
     }
   }

@@ -14,7 +14,9 @@ inline void count() {
 }  // namespace
 
 #if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/allocator_interface.h>
+// Declared here: g++ ships the runtime but not <sanitizer/allocator_interface.h>.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 namespace {
 void onMalloc(const volatile void*, std::size_t) { count(); }
 void onFree(const volatile void*) {}

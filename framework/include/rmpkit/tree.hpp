@@ -136,8 +136,10 @@ class TreeData {
   std::unique_ptr<Kinematics> kinematics_;
   Eigen::VectorXd qdd_, resolve_tmp_;
   Eigen::MatrixXd regularized_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;  // eigenvalues only (Exact condition estimate)
+  // Held by pointer: Eigen 3.4 leaves their status fields uninitialised until compute(), so copying or
+  // assigning a fresh solver reads an indeterminate enum (UBSan reports it).
+  std::unique_ptr<Eigen::LLT<Eigen::MatrixXd>> llt_;
+  std::unique_ptr<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>> eigen_;  // eigenvalues only (Exact estimate)
   Eigen::MatrixXd eigenvectors_;                           // pseudo-inverse fallback
   Eigen::VectorXd eigenvalues_;
   ResolveReport report_;
