@@ -8,7 +8,11 @@ set(RMPKIT_TEST_DEFINITIONS
   RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RMPKIT_CLI="$<TARGET_FILE:rmpkit>")
 
-add_library(rmpkit_test_support STATIC support/test_support.cpp support/allocation_counter.cpp support/task_map_check.cpp)
+add_library(rmpkit_test_main STATIC main.cpp)
+target_link_libraries(rmpkit_test_main PUBLIC Catch2::Catch2)
+
+add_library(rmpkit_test_support STATIC support/test_support.cpp support/allocation_counter.cpp
+  support/task_map_check.cpp support/plugin_test.cpp)
 target_include_directories(rmpkit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rmpkit_test_support PUBLIC rmpkit_core Catch2::Catch2)
 target_compile_definitions(rmpkit_test_support PUBLIC ${RMPKIT_TEST_DEFINITIONS})
@@ -19,7 +23,6 @@ target_include_directories(rmpkit_kdl_oracle INTERFACE ${orocos_kdl_INCLUDE_DIRS
 target_link_libraries(rmpkit_kdl_oracle INTERFACE ${orocos_kdl_LIBRARIES})
 
 add_executable(rmpkit_tests
-  main.cpp
   test_allocation.cpp
   test_cli_robot.cpp
   test_kdl_oracle.cpp
@@ -29,6 +32,6 @@ add_executable(rmpkit_tests
   test_task_maps.cpp
   test_tree.cpp
 )
-target_link_libraries(rmpkit_tests PRIVATE rmpkit_test_support rmpkit_kdl_oracle urdfdom::urdfdom_model)
+target_link_libraries(rmpkit_tests PRIVATE rmpkit_test_main rmpkit_test_support rmpkit_kdl_oracle urdfdom::urdfdom_model)
 add_dependencies(rmpkit_tests rmpkit)
 catch_discover_tests(rmpkit_tests TEST_PREFIX "core: ")

@@ -73,7 +73,7 @@ TEST_CASE("1000 control steps of a Panda tree allocate nothing", "[allocation]")
       TreeData data = tree.createData();
       INFO("estimate " << static_cast<int>(estimate) << " max_condition " << max_condition);
       CHECK(allocationsOver(tree, data, *robot, 1000, 51) == 0);
-      CHECK(data.faultCount(*tree.findNode("/hand/broken")) == 1001);
+      CHECK(data.faultCount(*tree.findNode("/tree/hand/broken")) == 1001);
       CHECK(data.acceleration().allFinite());
       CHECK(data.resolveReport().used_pseudo_inverse == (max_condition == 1.0));
     }

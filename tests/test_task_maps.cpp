@@ -71,7 +71,7 @@ TEST_CASE("robot maps refuse to hang anywhere but the root, with a message", "[t
   REQUIRE_THROWS_WITH(tree.addTaskMap(point, "joints", std::make_shared<JointSubsetMap>(
                                                            *robot, std::vector<std::string>{"panda_joint1"}),
                                       NodeOptions{1.0, true, "rmp/joints"}),
-                      "/hand/joints (rmp/joints): error: reads the robot's kinematics, so it must hang directly "
+                      "/tree/hand/joints (rmp/joints): error: reads the robot's kinematics, so it must hang directly "
                       "below the root of a tree with a robot");
 }
 
@@ -89,6 +89,6 @@ TEST_CASE("identity map below a floating root is refused with the sizes", "[task
   const auto robot = test::loadRobot("free_flyer/inspection_drone.urdf");
   RmpTree tree(robot);
   REQUIRE_THROWS_WITH(tree.addTaskMap(tree.root(), "all", std::make_shared<IdentityMap>(6)),
-                      "/all: error: needs a vector-space parent, but the parent's coordinates (7) and velocity (6) "
+                      "/tree/all: error: needs a vector-space parent, but the parent's coordinates (7) and velocity (6) "
                       "differ in size (a floating base); hang it below a joint-subset or frame map instead");
 }

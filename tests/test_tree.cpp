@@ -378,7 +378,7 @@ TEST_CASE("a leaf returning NaN or Inf, or failing, is left out, counted and nam
       tree->addLeaf(hand, "reach", reach);
       tree->addLeaf(tree->root(), "posture", posture);
     }
-    const NodeId bad = faulty.addLeaf(*faulty.findNode("/hand"), "broken", std::make_shared<FaultyLeaf>(3, mode));
+    const NodeId bad = faulty.addLeaf(*faulty.findNode("/tree/hand"), "broken", std::make_shared<FaultyLeaf>(3, mode));
     TreeData clean_data = clean.createData(), faulty_data = faulty.createData();
     std::mt19937 rng(45);
     for (int step = 0; step < 3; ++step) {
@@ -388,7 +388,7 @@ TEST_CASE("a leaf returning NaN or Inf, or failing, is left out, counted and nam
       CHECK(qdd.allFinite());
       CHECK(qdd == expected);
       REQUIRE(faulty_data.faultsThisStep().size() == 1);
-      CHECK(faulty.node(faulty_data.faultsThisStep()[0]).path == "/hand/broken");
+      CHECK(faulty.node(faulty_data.faultsThisStep()[0]).path == "/tree/hand/broken");
       CHECK(faulty_data.status(bad) ==
             (mode == FaultyLeaf::Mode::Fail ? NodeStatus::Failed : NodeStatus::NonFinite));
       CHECK(faulty_data.faultCount(bad) == static_cast<std::uint64_t>(step + 1));
@@ -440,23 +440,23 @@ TEST_CASE("building a wrong tree gives a message with the path and the sizes", "
                                                                    Eigen::MatrixXd::Ones(3, 4), Eigen::VectorXd::Zero(3)));
   const NodeId leaf = tree.addLeaf(linear, "leaf", std::make_shared<WavyLeaf>(3, 15), {1.0, true, "test/wavy"});
   REQUIRE_THROWS_WITH(tree.addLeaf(linear, "two", std::make_shared<WavyLeaf>(2, 16), {1.0, true, "test/wavy"}),
-                      "/linear/two (test/wavy): error: acts on a space of dimension 2, but its parent has dimension 3");
+                      "/tree/linear/two (test/wavy): error: acts on a space of dimension 2, but its parent has dimension 3");
   REQUIRE_THROWS_WITH(tree.addTaskMap(linear, "wrong", std::make_shared<LinearMap>(
                                                            Eigen::MatrixXd::Ones(2, 4), Eigen::VectorXd::Zero(2))),
-                      "/linear/wrong: error: expects a parent of dimension 4, but its parent has dimension 3");
+                      "/tree/linear/wrong: error: expects a parent of dimension 4, but its parent has dimension 3");
   REQUIRE_THROWS_WITH(tree.addLeaf(leaf, "child", std::make_shared<WavyLeaf>(3, 17)),
-                      "/linear/leaf/child: error: cannot add a child under '/linear/leaf', which is a leaf policy; "
+                      "/tree/linear/leaf/child: error: cannot add a child under '/tree/linear/leaf', which is a leaf policy; "
                       "only task maps and the root have children");
   REQUIRE_THROWS_WITH(tree.addLeaf(linear, "leaf", std::make_shared<WavyLeaf>(3, 18)),
-                      "/linear/leaf: error: '/linear' already has a child named 'leaf'");
+                      "/tree/linear/leaf: error: '/tree/linear' already has a child named 'leaf'");
   REQUIRE_THROWS_WITH(tree.addLeaf(linear, "a/b", std::make_shared<WavyLeaf>(3, 19)),
-                      "/linear/a/b: error: a node name must be non-empty and contain no '/', got 'a/b'");
+                      "/tree/linear/a/b: error: a node name must be non-empty and contain no '/', got 'a/b'");
   REQUIRE_THROWS_WITH(tree.addLeaf(linear, "heavy", std::make_shared<WavyLeaf>(3, 20), {-1.0}),
-                      "/linear/heavy: error: weight must be finite and >= 0, got -1.000000");
+                      "/tree/linear/heavy: error: weight must be finite and >= 0, got -1.000000");
   REQUIRE_THROWS_WITH(tree.addLeaf(99, "lost", std::make_shared<WavyLeaf>(3, 21)),
                       "error: cannot add leaf 'lost': parent id 99 does not exist (the tree has 3 nodes)");
-  CHECK(tree.findNode("/linear/leaf") == leaf);
-  CHECK_FALSE(tree.findNode("/linear/missing").has_value());
+  CHECK(tree.findNode("/tree/linear/leaf") == leaf);
+  CHECK_FALSE(tree.findNode("/tree/linear/missing").has_value());
 }
 
 TEST_CASE("a TreeData from another tree is refused", "[tree][errors]") {

@@ -18,6 +18,14 @@ class UsageError : public std::runtime_error {
 
 /// `rmpkit robot ...`; args exclude the subcommand name.
 int runRobotCommand(const std::vector<std::string>& args);
+/// `rmpkit check FILE...`: ok, or every error and exit code 2.
+int runCheckCommand(const std::vector<std::string>& args);
+/// `rmpkit describe FILE`: the tree as built.
+int runDescribeCommand(const std::vector<std::string>& args);
+/// `rmpkit run FILE`: the closed-loop simulation with log.csv and summary.json.
+int runRunCommand(const std::vector<std::string>& args);
+/// `rmpkit plugins`: every plugin id with its kind, library and schema.
+int runPluginsCommand(const std::vector<std::string>& args);
 
 /// Parses "v1,v2,..." into finite numbers; throws UsageError naming the option on bad text.
 std::vector<double> parseNumberList(const std::string& option, const std::string& text);

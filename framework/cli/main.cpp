@@ -13,6 +13,11 @@ constexpr const char* kUsage =
     "usage: rmpkit <command> [options]\n"
     "\n"
     "commands:\n"
+    "  run FILE [--out DIR] [--set PATH=VALUE]... [--seed N] [--quiet]\n"
+    "                                           run the experiment: DIR/log.csv, DIR/summary.json\n"
+    "  check FILE... [--set PATH=VALUE]...      validate configurations: 'ok', or every error\n"
+    "  describe FILE [--set PATH=VALUE]...      the tree as built: nodes, types, dimensions, weights\n"
+    "  plugins [--json] [--plugin-dir DIR]...   every plugin id with its kind, library and parameters\n"
     "  robot URDF [--floating-base]             list links, joints, frames and collision bodies\n"
     "  robot URDF --frame F --q v1,... [--qd v1,...] [--json] [--floating-base]\n"
     "                                           pose, 6 x nv Jacobian and J̇q̇ of a frame\n"
@@ -36,7 +41,12 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   try {
     if (command == "robot") return runRobotCommand(args);
-    std::cerr << "rmpkit: error: unknown command '" << command << "'; expected 'robot'\n\n" << kUsage;
+    if (command == "run") return runRunCommand(args);
+    if (command == "check") return runCheckCommand(args);
+    if (command == "describe") return runDescribeCommand(args);
+    if (command == "plugins") return runPluginsCommand(args);
+    std::cerr << "rmpkit: error: unknown command '" << command
+              << "'; expected run, check, describe, plugins or robot\n\n" << kUsage;
     return kExitBadInput;
   } catch (const UsageError& error) {
     std::cerr << "rmpkit " << command << ": error: " << error.what() << "\n";

@@ -35,7 +35,9 @@ std::vector<std::string> nearestNames(const std::string& name, const std::vector
   std::stable_sort(scored.begin(), scored.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   std::vector<std::string> result;
-  for (std::size_t i = 0; i < scored.size() && i < max_count; ++i) result.push_back(scored[i].second);
+  // Only the closest: a clear favourite is shown alone, ties together.
+  for (std::size_t i = 0; i < scored.size() && i < max_count && scored[i].first == scored[0].first; ++i)
+    result.push_back(scored[i].second);
   return result;
 }
 

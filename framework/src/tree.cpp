@@ -28,7 +28,7 @@ RmpTree::RmpTree(std::shared_ptr<const RobotModel> robot, TreeOptions options)
   if (!robot_) throw TreeError("error: RmpTree needs a robot model, got a null pointer");
   TreeNode root;
   root.name = "";
-  root.path = "/";
+  root.path = "/tree";
   root.type = "robot";
   root.dim = robot_->nv();
   root.position_dim = robot_->nq();
@@ -39,7 +39,7 @@ RmpTree::RmpTree(int root_dim, TreeOptions options) : options_(options) {
   if (root_dim <= 0)
     throw TreeError("error: the root of an RmpTree needs a positive dimension, got " + std::to_string(root_dim));
   TreeNode root;
-  root.path = "/";
+  root.path = "/tree";
   root.type = "vector_space";
   root.dim = root.position_dim = root_dim;
   nodes_.push_back(std::move(root));
@@ -56,7 +56,7 @@ NodeId RmpTree::addNode(NodeId parent, const std::string& name, TreeNode node, c
                     std::to_string(parent) + " does not exist (the tree has " + std::to_string(nodes_.size()) +
                     " nodes)");
   const TreeNode& parent_node = nodes_[parent];
-  const std::string path = (parent == 0 ? "/" : parent_node.path + "/") + name;
+  const std::string path = parent_node.path + "/" + name;
   if (name.empty() || name.find('/') != std::string::npos)
     throw TreeError(path + ": error: a node name must be non-empty and contain no '/', got '" + name + "'");
   if (parent_node.kind == TreeNode::Kind::Leaf)
@@ -82,7 +82,7 @@ NodeId RmpTree::addTaskMap(NodeId parent, const std::string& name, std::shared_p
   if (parent >= 0 && parent < static_cast<NodeId>(nodes_.size())) {
     const std::string reason = map->checkParent(parentSpace(parent));
     if (!reason.empty()) {
-      const std::string path = (parent == 0 ? "/" : nodes_[parent].path + "/") + name;
+      const std::string path = nodes_[parent].path + "/" + name;
       throw TreeError(path + (options.type.empty() ? "" : " (" + options.type + ")") + ": error: " + reason);
     }
   }
@@ -105,7 +105,7 @@ NodeId RmpTree::addLeaf(NodeId parent, const std::string& name, std::shared_ptr<
     const ParentSpace space = parentSpace(parent);
     const std::string reason = leaf->checkParent(space);
     if (!reason.empty()) {
-      const std::string path = (parent == 0 ? "/" : nodes_[parent].path + "/") + name;
+      const std::string path = nodes_[parent].path + "/" + name;
       throw TreeError(path + (options.type.empty() ? "" : " (" + options.type + ")") + ": error: " + reason);
     }
     dim = space.velocity_dim;
@@ -161,6 +161,8 @@ TreeData RmpTree::createData() const {
     }
     if (node.map) data.workspace_[i] = node.map->createWorkspace(parentSpace(node.parent));
     if (node.leaf) data.workspace_[i] = node.leaf->createWorkspace(node.dim);
+    if (node.map) data.owners_.push_back(node.map);  // a workspace's code lives with its map or leaf
+    if (node.leaf) data.owners_.push_back(node.leaf);
   }
   if (robot_) {
     data.robot_ = robot_;

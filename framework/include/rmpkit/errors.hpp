@@ -28,7 +28,7 @@ class TreeError : public Error {
 /// Levenshtein edit distance between two strings.
 std::size_t editDistance(const std::string& a, const std::string& b);
 
-/// Up to max_count candidates close to name (edit distance <= max(2, |name|/3), or containing it), closest first.
+/// Up to max_count candidates closest to name, ties only (edit distance <= max(2, |name|/3), or containing it).
 std::vector<std::string> nearestNames(const std::string& name, const std::vector<std::string>& candidates,
                                       std::size_t max_count = 3);
 

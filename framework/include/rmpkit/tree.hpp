@@ -40,11 +40,12 @@ struct TreeOptions {
 /// Options of one node when it is added.
 struct NodeOptions {
   /// Weight α ≥ 0, enabled flag and listing label.
-  NodeOptions(double weight_ = 1.0, bool enabled_ = true, std::string type_ = {})
-      : weight(weight_), enabled(enabled_), type(std::move(type_)) {}
+  NodeOptions(double weight_ = 1.0, bool enabled_ = true, std::string type_ = {}, bool mission_ = false)
+      : weight(weight_), enabled(enabled_), type(std::move(type_)), mission(mission_) {}
   double weight;     ///< α ≥ 0, scales the node's metric as it is pulled back
   bool enabled;      ///< a disabled node and its subtree are skipped
   std::string type;  ///< a label for listings (the plugin id when loaded from YAML)
+  bool mission;      ///< a mission policy: an adapter may reweight it
 };
 
 /// One node of the tree model.
@@ -52,7 +53,7 @@ struct TreeNode {
   enum class Kind { Root, TaskMap, Leaf };
   Kind kind = Kind::Root;
   std::string name;                        ///< unique among siblings
-  std::string path;                        ///< "/" for the root, "/parent/name" otherwise
+  std::string path;                        ///< "/tree" for the root, "/tree/parent/name" below it
   std::string type;                        ///< label, see NodeOptions::type
   NodeId parent = -1;
   std::vector<NodeId> children;
@@ -132,6 +133,7 @@ class TreeData {
   std::vector<std::uint64_t> fault_count_;
   std::vector<NodeId> faults_;  // capacity reserved for every node
   std::vector<std::unique_ptr<Workspace>> workspace_;
+  std::vector<std::shared_ptr<const void>> owners_;  // keeps plugin code alive while its workspaces exist
   std::shared_ptr<const RobotModel> robot_;  // keeps the model alive for kinematics_
   std::unique_ptr<Kinematics> kinematics_;
   Eigen::VectorXd qdd_, resolve_tmp_;
@@ -166,7 +168,7 @@ class RmpTree {
   /// All nodes; parents always come before their children.
   const std::vector<TreeNode>& nodes() const { return nodes_; }
   const TreeNode& node(NodeId id) const { return nodes_.at(static_cast<std::size_t>(id)); }
-  /// Node by its path ("/hand/reach"), or nullopt.
+  /// Node by its path ("/tree/hand/reach"), or nullopt.
   std::optional<NodeId> findNode(const std::string& path) const;
   const TreeOptions& options() const { return options_; }
   /// The robot, or null for a plain vector-space tree.
@@ -190,12 +192,14 @@ class RmpTree {
   const Eigen::VectorXd& step(TreeData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                               const Eigen::Ref<const Eigen::VectorXd>& v, double t) const;
 
+  /// The space a child of this node lives below (what checkParent() of a new child receives).
+  ParentSpace parentSpace(NodeId id) const;
+
   /// Checks that a TreeData was made by this tree (sizes); throws TreeError otherwise.
   void checkData(const TreeData& data) const;
 
  private:
   NodeId addNode(NodeId parent, const std::string& name, TreeNode node, const char* what);
-  ParentSpace parentSpace(NodeId id) const;
 
   std::shared_ptr<const RobotModel> robot_;
   TreeOptions options_;

@@ -1,0 +1,243 @@
+// `rmpkit check`, `describe`, `run` and `plugins`.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <unistd.h>
+
+#include "cli.hpp"
+#include "rmpkit/config.hpp"
+#include "rmpkit/json.hpp"
+#include "rmpkit/simulation.hpp"
+
+namespace rmpkit::cli {
+namespace {
+
+/// Options shared by the commands that read configurations.
+struct ConfigArguments {
+  std::vector<std::string> files;
+  LoadOptions load;
+  std::string out_dir;
+  bool quiet = false;
+  bool json = false;
+};
+
+ConfigArguments parseArguments(const std::vector<std::string>& args, const std::string& usage, bool allow_out,
+                               bool allow_run_flags) {
+  ConfigArguments parsed;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw UsageError(arg + " needs a value\n" + usage);
+      return args[++i];
+    };
+    if (arg == "--set") {
+      parsed.load.overrides.push_back(value());
+    } else if (arg.rfind("--set=", 0) == 0) {
+      parsed.load.overrides.push_back(arg.substr(6));
+    } else if (arg == "--seed" && allow_run_flags) {
+      const std::string text = value();
+      char* end = nullptr;
+      const unsigned long long seed = std::strtoull(text.c_str(), &end, 10);
+      if (text.empty() || *end != '\0' || text[0] == '-')
+        throw UsageError("--seed: '" + text + "' is not a non-negative integer");
+      parsed.load.seed = seed;
+    } else if (arg == "--out" && allow_out) {
+      parsed.out_dir = value();
+    } else if (arg == "--quiet" && allow_run_flags) {
+      parsed.quiet = true;
+    } else if (arg == "--help" || arg == "-h") {
+      std::cout << usage;
+      std::exit(kExitOk);
+    } else if (!arg.empty() && arg[0] == '-') {
+      throw UsageError("unknown option '" + arg + "'\n" + usage);
+    } else {
+      parsed.files.push_back(arg);
+    }
+  }
+  if (parsed.files.empty()) throw UsageError("missing configuration file\n" + usage);
+  return parsed;
+}
+
+void printDiagnostics(const ConfigError& error) {
+  for (const auto& diagnostic : error.diagnostics()) std::cerr << diagnostic.format() << "\n";
+  const std::size_t n = error.diagnostics().size();
+  std::cerr << n << (n == 1 ? " error" : " errors") << "\n";
+}
+
+std::string numberText(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+}  // namespace
+
+int runCheckCommand(const std::vector<std::string>& args) {
+  const std::string usage = "usage: rmpkit check FILE... [--set PATH=VALUE]...\n";
+  const ConfigArguments parsed = parseArguments(args, usage, false, false);
+  bool all_ok = true;
+  for (const auto& file : parsed.files) {
+    try {
+      loadExperiment(file, parsed.load);
+      std::cout << (parsed.files.size() > 1 ? file + ": ok" : std::string("ok")) << "\n";
+    } catch (const ConfigError& error) {
+      printDiagnostics(error);
+      all_ok = false;
+    }
+  }
+  return all_ok ? kExitOk : kExitBadInput;
+}
+
+int runDescribeCommand(const std::vector<std::string>& args) {
+  const std::string usage = "usage: rmpkit describe FILE [--set PATH=VALUE]...\n";
+  const ConfigArguments parsed = parseArguments(args, usage, false, false);
+  if (parsed.files.size() != 1) throw UsageError("describe takes one configuration file\n" + usage);
+  Experiment experiment;
+  try {
+    experiment = loadExperiment(parsed.files[0], parsed.load);
+  } catch (const ConfigError& error) {
+    printDiagnostics(error);
+    return kExitBadInput;
+  }
+  const RobotModel& robot = *experiment.robot;
+  std::cout << "experiment " << experiment.config_file << " (seed " << experiment.seed << ")\n";
+  std::cout << "robot '" << robot.name() << "' from " << robot.sourceFile() << ": nq " << robot.nq() << ", nv "
+            << robot.nv() << "\n";
+  std::cout << "tree (" << experiment.tree->nodes().size() << " nodes):\n";
+  for (const auto& node : experiment.tree->nodes()) {
+    int depth = 0;
+    for (NodeId p = node.parent; p >= 0; p = experiment.tree->node(p).parent) ++depth;
+    std::cout << std::string(2 + 2 * depth, ' ') << node.path;
+    if (node.kind == TreeNode::Kind::Root) {
+      std::cout << "  root, configuration space of dimension " << node.dim << "\n";
+      continue;
+    }
+    std::cout << "  " << node.type << "  " << (node.kind == TreeNode::Kind::Leaf ? "leaf policy" : "task map")
+              << ", dim " << node.dim << ", weight " << numberText(node.initial.weight)
+              << (node.initial.enabled ? "" : ", disabled") << (node.initial.mission ? ", mission" : "") << "\n";
+  }
+  std::cout << "mission policies: " << experiment.mission_nodes.size();
+  for (NodeId id : experiment.mission_nodes) std::cout << " " << experiment.tree->node(id).path;
+  std::cout << "\nadapter: " << (experiment.adapter ? experiment.adapter_id : "none")
+            << "\ninput: " << (experiment.input ? experiment.input_id : "none") << "\n";
+  const auto& s = experiment.simulation;
+  const auto& options = experiment.tree->options();
+  std::cout << "simulation: " << numberText(s.duration) << " s at dt " << numberText(s.dt) << " s ("
+            << std::llround(s.duration / s.dt) << " steps), "
+            << (s.integrator == Integrator::SemiImplicitEuler ? "semi_implicit_euler" : "explicit_euler")
+            << ", curvature terms " << (options.curvature_terms ? "on" : "off") << ", regularization "
+            << numberText(options.regularization) << "\n";
+  std::cout << "world: " << experiment.obstacles.size() << " obstacles\n";
+  std::cout << "plugins from " << experiment.registry->libraries().size() << " libraries\n";
+  return kExitOk;
+}
+
+int runRunCommand(const std::vector<std::string>& args) {
+  const std::string usage =
+      "usage: rmpkit run FILE [--out DIR] [--set PATH=VALUE]... [--seed N] [--quiet]\n";
+  const ConfigArguments parsed = parseArguments(args, usage, true, true);
+  if (parsed.files.size() != 1) throw UsageError("run takes one configuration file\n" + usage);
+  Experiment experiment;
+  try {
+    experiment = loadExperiment(parsed.files[0], parsed.load);
+  } catch (const ConfigError& error) {
+    printDiagnostics(error);
+    return kExitBadInput;
+  }
+  RunOptions options;
+  options.out_dir = parsed.out_dir.empty()
+                        ? "out/" + std::filesystem::path(parsed.files[0]).stem().string()
+                        : parsed.out_dir;
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  if (!parsed.quiet && terminal) {
+    options.progress = [&](double fraction, double t) {
+      const int width = 40;
+      const int filled = static_cast<int>(std::lround(fraction * width));
+      std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, ' ') << "] "
+                << std::lround(fraction * 100) << "%  t = " << numberText(std::round(t * 1000) / 1000) << " s   "
+                << std::flush;
+    };
+  }
+  const RunResult result = runExperiment(experiment, options);
+  if (options.progress) std::cerr << "\n";
+  if (!parsed.quiet) {
+    std::cout << (result.ok ? "done" : "FAILED") << ": " << result.steps << " steps to t = " << numberText(result.t_end)
+              << " s (" << result.stop_reason << ") in " << numberText(result.wall_time_s) << " s wall, "
+              << result.fault_events << " faults, " << result.joint_limit_violations << " joint-limit violations\n"
+              << "wrote " << options.out_dir << "/summary.json"
+              << (experiment.outputs.log ? " and " + options.out_dir + "/log.csv" : "") << "\n";
+  }
+  if (!result.ok) {
+    std::cerr << "rmpkit run: error: the run failed (" << result.stop_reason << ") at t = " << numberText(result.t_end)
+              << " s; " << options.out_dir << " holds what it had\n";
+    return kExitInternal;
+  }
+  return kExitOk;
+}
+
+int runPluginsCommand(const std::vector<std::string>& args) {
+  const std::string usage = "usage: rmpkit plugins [--json] [--plugin-dir DIR]...\n";
+  bool json = false;
+  PluginRegistry registry;
+  std::vector<std::string> extra;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--json") json = true;
+    else if (args[i] == "--plugin-dir" && i + 1 < args.size()) extra.push_back(args[++i]);
+    else if (args[i] == "--help" || args[i] == "-h") {
+      std::cout << usage;
+      return kExitOk;
+    } else throw UsageError("unknown argument '" + args[i] + "'\n" + usage);
+  }
+  std::vector<std::string> problems;
+  try {
+    registry.loadDefaults();
+  } catch (const PluginLoadError& error) {
+    problems = error.problems();
+  }
+  for (const auto& directory : extra) {
+    try {
+      std::error_code error;
+      if (std::filesystem::is_directory(directory, error)) registry.loadDirectory(directory);
+      else registry.loadLibrary(directory);
+    } catch (const PluginLoadError& error) {
+      problems.insert(problems.end(), error.problems().begin(), error.problems().end());
+    }
+  }
+  for (const auto& problem : problems) std::cerr << problem << "\n";
+  if (json) {
+    JsonWriter out;
+    out.beginObject().key("plugins").beginArray();
+    for (const auto& id : registry.ids()) {
+      const RegisteredPlugin& plugin = *registry.find(id);
+      out.beginObject().key("id").value(id).key("kind").value(pluginKindName(plugin.entry->kind));
+      out.key("description").value(plugin.entry->description).key("library").value(plugin.library_path);
+      out.key("parameters").beginArray();
+      for (const auto& spec : plugin.schema.specs()) {
+        out.beginObject().key("name").value(spec.name()).key("type").value(paramTypeName(spec.type()));
+        out.key("required").value(spec.isRequired());
+        if (spec.defaultValue()) out.key("default").value(ParamSpec::format(*spec.defaultValue()));
+        out.key("expected").value(spec.expected()).key("unit").value(spec.unit());
+        out.key("description").value(spec.description()).endObject();
+      }
+      out.endArray().endObject();
+    }
+    out.endArray().key("errors").value(problems).endObject();
+    std::cout << out.text() << "\n";
+  } else {
+    std::cout << registry.ids().size() << " plugins from " << registry.libraries().size() << " libraries\n";
+    for (const auto& id : registry.ids()) {
+      const RegisteredPlugin& plugin = *registry.find(id);
+      std::cout << "\n" << id << "  (" << pluginKindName(plugin.entry->kind) << ")  " << plugin.entry->description
+                << "\n  library: " << plugin.library_path << "\n";
+      for (const auto& spec : plugin.schema.specs()) {
+        std::cout << "  " << spec.name() << ": " << spec.expected() << (spec.unit().empty() ? "" : " (" + spec.unit() + ")");
+        if (spec.isRequired()) std::cout << ", required";
+        else if (spec.defaultValue()) std::cout << ", default " << ParamSpec::format(*spec.defaultValue());
+        std::cout << "  — " << spec.description() << "\n";
+      }
+    }
+  }
+  return problems.empty() ? kExitOk : kExitBadInput;
+}
+
+}  // namespace rmpkit::cli

@@ -1,0 +1,37 @@
+// Closed-loop simulation of an experiment: the resolved acceleration integrated on the configuration space,
+// with log.csv and summary.json written as it goes.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "rmpkit/config.hpp"
+
+namespace rmpkit {
+
+/// How a run ended.
+struct RunResult {
+  bool ok = true;                        ///< false: the run failed (the outputs still hold what it had)
+  std::string stop_reason;               ///< "duration", "settled", "non_finite_state", "too_many_faults"
+  long long steps = 0;                   ///< control steps taken
+  double t_end = 0.0;                    ///< s
+  double wall_time_s = 0.0;              ///< s
+  unsigned long long fault_events = 0;   ///< leaf/map faults summed over steps (NaN, Inf, failure)
+  long long joint_limit_violations = 0;  ///< (step, joint) pairs outside the URDF limits
+  double max_limit_violation = 0.0;      ///< largest excursion beyond a limit (rad or m)
+  long long pseudo_inverse_steps = 0;    ///< steps resolved by the pseudo-inverse
+  double max_condition_number = 1.0;     ///< largest condition estimate seen
+  Eigen::VectorXd final_q, final_qd;
+};
+
+/// Where and how to run.
+struct RunOptions {
+  std::string out_dir;                                  ///< created if missing; empty: write nothing
+  std::function<void(double fraction, double t)> progress;  ///< called about 100 times per run, or empty
+};
+
+/// Runs the experiment from its initial state; writes out_dir/log.csv (if enabled) and out_dir/summary.json.
+/// Throws Error only for set-up problems (an output file that cannot be written).
+RunResult runExperiment(const Experiment& experiment, const RunOptions& options);
+
+}  // namespace rmpkit

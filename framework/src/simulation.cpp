@@ -1,0 +1,187 @@
+#include "rmpkit/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "rmpkit/json.hpp"
+
+namespace rmpkit {
+namespace {
+
+void writeSummary(const std::string& path, const Experiment& experiment, const RunResult& result,
+                  const TreeData& data) {
+  JsonWriter json;
+  json.beginObject();
+  json.key("config").value(experiment.config_file);
+  json.key("seed").value(experiment.seed);
+  json.key("status").value(result.ok ? "ok" : "failed");
+  json.key("stop_reason").value(result.stop_reason);
+  json.key("steps").value(result.steps);
+  json.key("dt").value(experiment.simulation.dt);
+  json.key("t_end").value(result.t_end);
+  json.key("wall_time_s").value(result.wall_time_s);
+  json.key("robot").value(experiment.robot->name());
+  json.key("configuration_names").value(experiment.robot->configurationNames());
+  json.key("final_q").value(std::vector<double>(result.final_q.data(), result.final_q.data() + result.final_q.size()));
+  json.key("final_qd").value(std::vector<double>(result.final_qd.data(), result.final_qd.data() + result.final_qd.size()));
+  json.key("nan_events").value(result.fault_events);
+  json.key("faults_by_node").beginObject();
+  const RmpTree& tree = *experiment.tree;
+  for (std::size_t i = 1; i < tree.nodes().size(); ++i)
+    if (data.faultCount(static_cast<NodeId>(i)) > 0)
+      json.key(tree.nodes()[i].path).value(static_cast<unsigned long long>(data.faultCount(static_cast<NodeId>(i))));
+  json.endObject();
+  json.key("joint_limit_violations").value(result.joint_limit_violations);
+  json.key("max_joint_limit_violation").value(result.max_limit_violation);
+  json.key("pseudo_inverse_steps").value(result.pseudo_inverse_steps);
+  json.key("max_condition_number").value(result.max_condition_number);
+  json.key("nodes").beginObject();
+  for (std::size_t i = 1; i < tree.nodes().size(); ++i) {
+    const TreeNode& node = tree.nodes()[i];
+    json.key(node.path).beginObject();
+    json.key("type").value(node.type);
+    json.key("kind").value(node.kind == TreeNode::Kind::Leaf ? "leaf" : "task_map");
+    json.key("dim").value(node.dim);
+    json.key("mission").value(node.initial.mission);
+    json.key("final_weight").value(data.weight(static_cast<NodeId>(i)));
+    json.endObject();
+  }
+  json.endObject();
+  json.endObject();
+  std::ofstream file(path);
+  file << json.text() << "\n";
+  if (!file) throw Error(path + ": error: cannot write the summary");
+}
+
+}  // namespace
+
+RunResult runExperiment(const Experiment& experiment, const RunOptions& options) {
+  const RmpTree& tree = *experiment.tree;
+  const RobotModel& robot = *experiment.robot;
+  const SimulationSettings& simulation = experiment.simulation;
+  TreeData data = tree.createData();
+  const std::size_t node_count = tree.nodes().size();
+
+  std::unique_ptr<Workspace> input_workspace, adapter_workspace;
+  Eigen::VectorXd u;
+  if (experiment.input) {
+    input_workspace = experiment.input->prepare(tree);
+    u = Eigen::VectorXd::Zero(experiment.input->dim());
+  }
+  if (experiment.adapter) adapter_workspace = experiment.adapter->prepare(tree);
+  Eigen::VectorXd weights(static_cast<Eigen::Index>(node_count));
+
+  std::ofstream log;
+  if (!options.out_dir.empty()) {
+    std::filesystem::create_directories(options.out_dir);
+    if (experiment.outputs.log) {
+      log.open(options.out_dir + "/log.csv");
+      if (!log) throw Error(options.out_dir + "/log.csv: error: cannot write the log");
+      log << "t";
+      for (const auto& name : robot.configurationNames()) log << ",q/" << name;
+      for (const auto& name : robot.velocityNames()) log << ",qd/" << name;
+      for (Eigen::Index i = 0; i < u.size(); ++i) log << ",u/" << i;
+      for (std::size_t i = 1; i < node_count; ++i) log << ",weight" << tree.nodes()[i].path;
+      for (std::size_t i = 1; i < node_count; ++i)
+        if (tree.nodes()[i].kind == TreeNode::Kind::Leaf) log << ",status" << tree.nodes()[i].path;
+      log << ",condition\n";
+      log.precision(10);
+    }
+  }
+
+  RunResult result;
+  Eigen::VectorXd q = experiment.q0, v = experiment.qd0;
+  const double dt = simulation.dt;
+  const long long steps = static_cast<long long>(std::llround(simulation.duration / dt));
+  const long long progress_every = std::max<long long>(1, steps / 100);
+  double below_speed_since = -1.0;
+  result.stop_reason = "duration";
+  const auto start = std::chrono::steady_clock::now();
+  long long k = 0;
+  for (; k <= steps; ++k) {
+    const double t = k * dt;
+    tree.pushforward(data, q, v);
+    if (experiment.input) {
+      InputSourceInput in{tree, data, t, dt};
+      if (!experiment.input->update(in, u, input_workspace.get()) || !u.allFinite()) u.setZero();
+    }
+    tree.evaluateLeaves(data, t);
+    if (experiment.adapter) {
+      for (std::size_t i = 0; i < node_count; ++i) weights[static_cast<Eigen::Index>(i)] = data.weight(static_cast<NodeId>(i));
+      AdapterInput in{tree, data, u, t, dt};
+      if (experiment.adapter->update(in, weights, adapter_workspace.get()))
+        for (std::size_t i = 1; i < node_count; ++i) data.setWeight(static_cast<NodeId>(i), weights[static_cast<Eigen::Index>(i)]);
+    }
+    tree.pullback(data);
+    tree.resolve(data);
+    result.fault_events += data.faultsThisStep().size();
+    if (data.resolveReport().used_pseudo_inverse) ++result.pseudo_inverse_steps;
+    result.max_condition_number = std::max(result.max_condition_number, data.resolveReport().condition_number);
+
+    if (log.is_open() && k % experiment.outputs.log_every == 0) {
+      log << t;
+      for (Eigen::Index i = 0; i < q.size(); ++i) log << "," << q[i];
+      for (Eigen::Index i = 0; i < v.size(); ++i) log << "," << v[i];
+      for (Eigen::Index i = 0; i < u.size(); ++i) log << "," << u[i];
+      for (std::size_t i = 1; i < node_count; ++i) log << "," << data.weight(static_cast<NodeId>(i));
+      for (std::size_t i = 1; i < node_count; ++i)
+        if (tree.nodes()[i].kind == TreeNode::Kind::Leaf) log << "," << nodeStatusName(data.status(static_cast<NodeId>(i)));
+      log << "," << data.resolveReport().condition_number << "\n";
+    }
+    if (options.progress && k % progress_every == 0) options.progress(static_cast<double>(k) / steps, t);
+    result.t_end = t;
+    if (simulation.max_faults >= 0 && result.fault_events > static_cast<unsigned long long>(simulation.max_faults)) {
+      result.ok = false;
+      result.stop_reason = "too_many_faults";
+      break;
+    }
+    if (simulation.stop_speed > 0.0) {
+      if (v.norm() < simulation.stop_speed) {
+        if (below_speed_since < 0) below_speed_since = t;
+        if (t - below_speed_since >= simulation.stop_hold && t > 0) {
+          result.stop_reason = "settled";
+          break;
+        }
+      } else {
+        below_speed_since = -1.0;
+      }
+    }
+    if (k == steps) break;
+    const Eigen::VectorXd& qdd = data.acceleration();
+    if (simulation.integrator == Integrator::SemiImplicitEuler) {
+      v += dt * qdd;
+      robot.integrate(q, v, dt, q);
+    } else {
+      robot.integrate(q, v, dt, q);
+      v += dt * qdd;
+    }
+    if (!q.allFinite() || !v.allFinite()) {
+      result.ok = false;
+      result.stop_reason = "non_finite_state";
+      ++k;
+      break;
+    }
+    for (const auto& joint : robot.joints()) {
+      if (joint.nq != 1) continue;
+      const double value = q[joint.q_index];
+      const double excess = std::max(joint.limits.lower - value, value - joint.limits.upper);
+      if (excess > 0.0) {
+        ++result.joint_limit_violations;
+        result.max_limit_violation = std::max(result.max_limit_violation, excess);
+      }
+    }
+  }
+  result.steps = std::min(k, steps);
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.final_q = q;
+  result.final_qd = v;
+  if (options.progress) options.progress(1.0, result.t_end);
+  if (!options.out_dir.empty()) writeSummary(options.out_dir + "/summary.json", experiment, result, data);
+  return result;
+}
+
+}  // namespace rmpkit

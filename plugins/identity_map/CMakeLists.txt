@@ -1,0 +1,3 @@
+rmpkit_add_plugin(identity_map
+  SOURCES identity_map.cpp
+  TESTS test_identity_map.cpp)

@@ -1,0 +1,50 @@
+// map/joint_subset: selected 1-DoF joints of the robot (all of them by default).
+//
+//   joints:
+//     type: map/joint_subset
+//     params: {joints: [panda_joint1, panda_joint2]}
+#include <rmpkit/plugin.hpp>
+#include <rmpkit/task_maps.hpp>
+
+namespace {
+
+std::vector<std::string> checkedJoints(const rmpkit::PluginContext& context) {
+  if (!context.robot) throw rmpkit::ParameterError("", "needs a robot, and this tree has none");
+  const rmpkit::RobotModel& robot = *context.robot;
+  std::vector<std::string> joints = context.params.list("joints");
+  if (joints.empty()) joints = rmpkit::JointSubsetMap::allSingleDofJoints(robot);
+  if (joints.empty()) throw rmpkit::ParameterError("joints", "robot '" + robot.name() + "' has no 1-DoF joint to select");
+  std::vector<std::string> names;
+  for (const auto& joint : robot.joints()) names.push_back(joint.name);
+  for (const auto& name : joints) {
+    const auto index = robot.findJoint(name);
+    if (!index) {
+      const std::string note = rmpkit::suggestionNote(name, names, "its joints");
+      throw rmpkit::ParameterError("joints", "names joint '" + name + "', which robot '" + robot.name() +
+                                   "' does not have", note.substr(note.find("note: ") + 6));
+    }
+    if (robot.joints()[*index].nv != 1)
+      throw rmpkit::ParameterError("joints", "names joint '" + name + "', which is " +
+                                   rmpkit::jointTypeName(robot.joints()[*index].type) +
+                                   "; expected revolute, continuous or prismatic joints");
+  }
+  return joints;
+}
+
+/// x = the selected joint coordinates (rad or m); J selects their velocity columns; J̇ẏ = 0.
+class JointSubsetPlugin : public rmpkit::JointSubsetMap {
+ public:
+  static rmpkit::ParamSchema schema() {
+    rmpkit::ParamSchema s;
+    s.list("joints", "1-DoF joints to select, in this order; empty: all of them in model order")
+        .defaultsTo(std::vector<std::string>{});
+    return s;
+  }
+  explicit JointSubsetPlugin(const rmpkit::PluginContext& context)
+      : JointSubsetMap(*context.robot, checkedJoints(context)) {}
+};
+
+}  // namespace
+
+RMPKIT_PLUGIN_LIBRARY(rmpkit::taskMapPlugin<JointSubsetPlugin>("map/joint_subset",
+                                                               "selected 1-DoF joint coordinates (rad or m)"))

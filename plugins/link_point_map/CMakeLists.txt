@@ -1,0 +1,3 @@
+rmpkit_add_plugin(link_point_map
+  SOURCES link_point_map.cpp
+  TESTS test_link_point_map.cpp)
