@@ -20,6 +20,7 @@ function(rmpkit_add_plugin NAME)
     LIBRARY_OUTPUT_DIRECTORY ${RMPKIT_PLUGIN_OUTPUT_DIRECTORY}
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
+  set_property(GLOBAL APPEND PROPERTY RMPKIT_PLUGIN_TARGETS ${target})
   if(COMMAND rmpkit_install_plugin)
     rmpkit_install_plugin(${target})
   endif()

@@ -6,7 +6,8 @@ include(Catch)
 # Test binaries find robots/ and the CLI through these definitions.
 set(RMPKIT_TEST_DEFINITIONS
   RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  RMPKIT_CLI="$<TARGET_FILE:rmpkit>")
+  RMPKIT_CLI="$<TARGET_FILE:rmpkit>"
+  RMPKIT_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/lib/rmpkit/test_plugins")
 
 add_library(rmpkit_test_main STATIC main.cpp)
 target_link_libraries(rmpkit_test_main PUBLIC Catch2::Catch2)
@@ -24,14 +25,22 @@ target_link_libraries(rmpkit_kdl_oracle INTERFACE ${orocos_kdl_LIBRARIES})
 
 add_executable(rmpkit_tests
   test_allocation.cpp
+  test_bad_configs.cpp
+  test_cli_experiment.cpp
   test_cli_robot.cpp
+  test_config.cpp
   test_kdl_oracle.cpp
   test_kinematics.cpp
   test_lie.cpp
+  test_plugin_loader.cpp
   test_robot_model.cpp
   test_task_maps.cpp
   test_tree.cpp
 )
 target_link_libraries(rmpkit_tests PRIVATE rmpkit_test_main rmpkit_test_support rmpkit_kdl_oracle urdfdom::urdfdom_model)
 add_dependencies(rmpkit_tests rmpkit)
+add_subdirectory(plugins)
+# The tests load the test plugins (and the in-tree ones, see the top-level CMakeLists.txt): build them first.
+add_dependencies(rmpkit_tests rmpkit_plugin_test_kinds rmpkit_plugin_abi_mismatch rmpkit_plugin_duplicate_id
+  rmpkit_plugin_missing_manifest rmpkit_plugin_not_a_plugin)
 catch_discover_tests(rmpkit_tests TEST_PREFIX "core: ")

@@ -810,7 +810,10 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
   if (!loader.diagnostics.empty()) {
     // In file order (line, then column); file-level messages first, command-line overrides last.
     auto rank = [&](const Diagnostic& d) -> std::pair<long, long> {
-      if (d.location.rfind("--set", 0) == 0) return {1L << 40, 0};
+      if (d.location.rfind("--set ", 0) == 0) {  // in command-line order
+        const auto it = std::find(options.overrides.begin(), options.overrides.end(), d.location.substr(6));
+        return {1L << 40, static_cast<long>(it - options.overrides.begin())};
+      }
       if (d.location.rfind(source + ":", 0) != 0) return {-1, 0};
       long line = 0, column = 0;
       std::sscanf(d.location.c_str() + source.size() + 1, "%ld:%ld", &line, &column);

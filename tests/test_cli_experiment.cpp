@@ -1,0 +1,116 @@
+// rmpkit check, describe, run and plugins, run as a user runs them: output, files and exit codes.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include "support/test_support.hpp"
+
+namespace {
+
+struct Run {
+  int exit_code;
+  std::string out, err;
+};
+
+Run runCli(const std::string& arguments) {
+  const std::string err_file = "/tmp/rmpkit_cli_err_" + std::to_string(::getpid());
+  const std::string command = std::string(RMPKIT_CLI) + " " + arguments + " 2>" + err_file;
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string out;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  const int status = pclose(pipe);
+  std::ifstream file(err_file);
+  std::ostringstream err;
+  err << file.rdbuf();
+  std::remove(err_file.c_str());
+  return Run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
+}
+
+const std::string kExample = rmpkit::test::sourcePath("configs/examples/panda_reach.yaml");
+
+}  // namespace
+
+TEST_CASE("rmpkit check prints ok for valid files and every error otherwise", "[cli]") {
+  const Run ok = runCli("check " + kExample);
+  CHECK(ok.exit_code == 0);
+  CHECK(ok.out == "ok\n");
+  const Run two = runCli("check " + kExample + " " + kExample);
+  CHECK(two.out == kExample + ": ok\n" + kExample + ": ok\n");
+  const Run bad = runCli("check " + kExample + " --set tree.hand.reach.params.k_p=0 --set simulation.dt=-1");
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.err ==
+        "--set tree.hand.reach.params.k_p=0: error: /tree/hand/reach (rmp/spring_damper): parameter 'k_p' must be > 0; "
+        "got 0, expected a number > 0\n"
+        "--set simulation.dt=-1: error: /simulation: key 'dt' must be in (0, 1]; got -1, expected a number in (0, 1]\n"
+        "2 errors\n");
+  const Run missing = runCli("check /no/such.yaml");
+  CHECK(missing.exit_code == 2);
+  CHECK(missing.err == "/no/such.yaml: error: cannot read the configuration: the file does not exist\n1 error\n");
+}
+
+TEST_CASE("rmpkit describe shows the tree as built", "[cli]") {
+  const Run run = runCli("describe " + kExample + " --set tree.joints.damping.weight=0.5");
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.out, Catch::Contains("  /tree  root, configuration space of dimension 7\n"
+                                      "    /tree/hand  map/link_point  task map, dim 3, weight 1\n"
+                                      "      /tree/hand/reach  rmp/spring_damper  leaf policy, dim 3, weight 1\n"
+                                      "    /tree/joints  map/joint_subset  task map, dim 7, weight 1\n"
+                                      "      /tree/joints/damping  rmp/damping  leaf policy, dim 7, weight 0.5\n"));
+  CHECK_THAT(run.out, Catch::Contains("simulation: 3 s at dt 0.001 s (3000 steps), semi_implicit_euler, curvature terms on"));
+}
+
+TEST_CASE("rmpkit run writes its outputs and reports; a failed run exits 1 and still writes", "[cli][run]") {
+  const auto out = std::filesystem::temp_directory_path() / ("rmpkit_cli_run_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(out);
+  const Run run = runCli("run " + kExample + " --out " + out.string() + " --set simulation.duration=0.2 --seed 5");
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.out, Catch::StartsWith("done: 200 steps to t = 0.2 s (duration) in "));
+  CHECK(run.err.empty());  // no progress bar when stderr is not a terminal
+  REQUIRE(std::filesystem::exists(out / "log.csv"));
+  std::ifstream summary(out / "summary.json");
+  std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Catch::Contains("\"seed\": 5"));
+
+  const Run quiet = runCli("run " + kExample + " --out " + out.string() + " --set simulation.duration=0.01 --quiet");
+  CHECK(quiet.exit_code == 0);
+  CHECK(quiet.out.empty());
+
+  const Run failing = runCli("run " + kExample + " --out " + out.string() +
+                             " --set simulation.duration=0.2 --set tree.hand.reach.params.k_p=1e308 --quiet");
+  CHECK(failing.exit_code == 1);
+  CHECK_THAT(failing.err, Catch::StartsWith("rmpkit run: error: the run failed (non_finite_state) at t = "));
+  std::ifstream failed_summary(out / "summary.json");
+  std::string failed_text((std::istreambuf_iterator<char>(failed_summary)), std::istreambuf_iterator<char>());
+  CHECK_THAT(failed_text, Catch::Contains("\"status\": \"failed\", \"stop_reason\": \"non_finite_state\""));
+  std::filesystem::remove_all(out);
+
+  const Run bad_seed = runCli("run " + kExample + " --seed -3");
+  CHECK(bad_seed.exit_code == 2);
+  CHECK(bad_seed.err == "rmpkit run: error: --seed: '-3' is not a non-negative integer\n");
+}
+
+TEST_CASE("rmpkit plugins lists ids with kind, library and schema", "[cli][plugins]") {
+  const Run text = runCli("plugins");
+  REQUIRE(text.exit_code == 0);
+  CHECK_THAT(text.out, Catch::Contains("rmp/spring_damper  (leaf policy)  "));
+  CHECK_THAT(text.out, Catch::Contains("  k_p: a number > 0 (1/s^2), default 10  — stiffness\n"));
+  const Run json = runCli("plugins --json");
+  REQUIRE(json.exit_code == 0);
+  CHECK_THAT(json.out, Catch::StartsWith("{\"plugins\": [{\"id\": \"map/identity\", \"kind\": \"task map\""));
+  CHECK_THAT(json.out, Catch::Contains("{\"name\": \"goal\", \"type\": \"vector\", \"required\": true, \"expected\": "
+                                       "\"a list of numbers\", \"unit\": \"task units\""));
+  CHECK_THAT(json.out, Catch::EndsWith("\"errors\": []}\n"));
+  const Run extra = runCli(std::string("plugins --plugin-dir ") + RMPKIT_TEST_PLUGIN_DIR);
+  CHECK(extra.exit_code == 2);
+  CHECK_THAT(extra.out, Catch::Contains("test/switch_weights  (adapter)"));
+  CHECK_THAT(extra.err, Catch::Contains("rmpkit_abi_mismatch.so: error: plugin ABI version 999, but this rmpkit has 1"));
+}

@@ -1,0 +1,257 @@
+// Loading experiments: the tree as built, overrides, adapter and input plugins, and a run's outputs.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include "rmpkit/config.hpp"
+#include "rmpkit/simulation.hpp"
+#include "support/test_support.hpp"
+
+using namespace rmpkit;
+
+namespace {
+
+const std::string kPanda = std::string(RMPKIT_SOURCE_DIR) + "/robots/panda/panda.urdf";
+
+std::string reachConfig(const std::string& extra = "") {
+  return "robot:\n  urdf: " + kPanda +
+         "\n  q0: [0.0, -0.785398, 0.0, -2.356194, 0.0, 1.570796, 0.785398]\n"
+         "tree:\n"
+         "  hand:\n"
+         "    type: map/link_point\n"
+         "    params: {link: panda_hand_tcp}\n"
+         "    children:\n"
+         "      reach:\n"
+         "        type: rmp/spring_damper\n"
+         "        mission: true\n"
+         "        params: {goal: [0.45, 0.25, 0.35], k_p: 25, k_d: 10, metric: 10}\n"
+         "  joints:\n"
+         "    type: map/joint_subset\n"
+         "    children:\n"
+         "      damping: {type: rmp/damping, params: {eta: 2.0, metric: 0.05}}\n"
+         "simulation:\n  duration: 0.5\n  dt: 0.002\n" +
+         extra;
+}
+
+Experiment load(const std::string& yaml, std::vector<std::string> overrides = {}) {
+  LoadOptions options;
+  options.overrides = std::move(overrides);
+  return loadExperimentFromString(yaml, "test.yaml", "", options);
+}
+
+std::string errorsOf(const std::string& yaml, std::vector<std::string> overrides = {}) {
+  try {
+    load(yaml, std::move(overrides));
+  } catch (const ConfigError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream file(path);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+std::string tempDir(const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("rmpkit_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(path);
+  return path.string();
+}
+
+}  // namespace
+
+TEST_CASE("a configuration builds the tree it describes", "[config]") {
+  const Experiment experiment = load(reachConfig());
+  const RmpTree& tree = *experiment.tree;
+  REQUIRE(tree.nodes().size() == 5);
+  const NodeId reach = *tree.findNode("/tree/hand/reach");
+  CHECK(tree.node(reach).type == "rmp/spring_damper");
+  CHECK(tree.node(reach).dim == 3);
+  CHECK(tree.node(*tree.findNode("/tree/joints")).dim == 7);
+  CHECK(experiment.mission_nodes == std::vector<NodeId>{reach});
+  CHECK(experiment.simulation.dt == 0.002);
+  CHECK(experiment.q0[3] == -2.356194);
+  CHECK(tree.options().curvature_terms);
+}
+
+TEST_CASE("overrides change values, add parameters and switch options", "[config]") {
+  const Experiment experiment =
+      load(reachConfig(), {"tree.hand.reach.params.k_p=40", "simulation.curvature_terms=false",
+                           "tree.joints.damping.weight=0.5", "seed=7", "robot.q0=[0, 0, 0, -1, 0, 1, 0]"});
+  CHECK_FALSE(experiment.tree->options().curvature_terms);
+  CHECK(experiment.tree->node(*experiment.tree->findNode("/tree/joints/damping")).initial.weight == 0.5);
+  CHECK(experiment.seed == 7);
+  CHECK(experiment.q0[3] == -1.0);
+}
+
+TEST_CASE("overrides are validated like the file and reported at the --set expression", "[config][errors]") {
+  CHECK(errorsOf(reachConfig(), {"tree.hand.reach.params.k_p=-3"}) ==
+        "--set tree.hand.reach.params.k_p=-3: error: /tree/hand/reach (rmp/spring_damper): parameter 'k_p' must be "
+        "> 0; got -3, expected a number > 0");
+  CHECK(errorsOf(reachConfig(), {"tree.hand.reach.params.kp=3"}) ==
+        "--set tree.hand.reach.params.kp=3: error: /tree/hand/reach (rmp/spring_damper): unknown parameter 'kp'\n"
+        "  note: did you mean 'k_p'?\n  note: accepted parameters: goal, k_p, k_d, metric");
+  CHECK(errorsOf(reachConfig(), {"simulation.dt"}) ==
+        "--set simulation.dt: error: expected PATH=VALUE, for example tree.hand.reach.params.k_p=20");
+  CHECK(errorsOf(reachConfig(), {"simulation..dt=1"}) == "--set simulation..dt=1: error: the path has an empty segment");
+  CHECK_THAT(errorsOf(reachConfig(), {"simulation.dt=[1"}),
+             Catch::StartsWith("--set simulation.dt=[1: error: the value is not valid YAML: "));
+}
+
+TEST_CASE("every error of a file is reported, in file order", "[config][errors]") {
+  const std::string yaml = "robot:\n  urdf: " + kPanda + "\n  floating: true\n" +
+                           "tree:\n  calm: {type: rmp/damping, params: {eta: -1}}\n"
+                           "simulation:\n  duration: 1\n  dt: 0\n";
+  CHECK(errorsOf(yaml) ==
+        "test.yaml:3:3: error: /robot: unknown key 'floating'\n"
+        "  note: did you mean 'floating_base'?\n"
+        "  note: accepted keys: urdf, floating_base, base_position, base_rpy, q0, qd0\n"
+        "test.yaml:5:43: error: /tree/calm (rmp/damping): parameter 'eta' must be >= 0; got -1, expected a number >= 0\n"
+        "test.yaml:8:7: error: /simulation: key 'dt' must be in (0, 1]; got 0, expected a number in (0, 1]");
+}
+
+TEST_CASE("a bad URDF is reported at the robot's urdf key with the URDF's own messages", "[config][errors]") {
+  const auto folder = tempDir("bad_urdf");
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder + "/r.urdf") << "<robot name=\"r\">\n  <link name=\"a\"/>\n  <joint name=\"j\" type=\"fixed\">\n"
+                                       "    <parent link=\"a\"/><child link=\"b\"/>\n  </joint>\n</robot>\n";
+  const std::string yaml = "robot:\n  urdf: r.urdf\ntree:\n  calm: {type: rmp/damping}\nsimulation: {duration: 1}\n";
+  try {
+    loadExperimentFromString(yaml, "exp.yaml", folder);
+    FAIL("expected an error");
+  } catch (const ConfigError& error) {
+    CHECK(std::string(error.what()) ==
+          "exp.yaml:2:9: error: /robot: cannot load the robot from '" + folder + "/r.urdf'\n"
+          "  note: " + folder + "/r.urdf:4:23: error: joint 'j' names child link 'b', which does not exist\n"
+          "  note: did you mean 'a'?");
+  }
+  std::filesystem::remove_all(folder);
+}
+
+TEST_CASE("adapter and input source plugins are loaded from the plugins list", "[config][plugins]") {
+  const std::string extra = std::string("plugins: [") + RMPKIT_TEST_PLUGIN_DIR + "/rmpkit_test_kinds.so]\n" +
+                            "adapter: {type: test/switch_weights, params: {weight: 0.25, after: 0.1}}\n"
+                            "input: {type: test/constant_input, params: {value: [0.5, -1]}}\n";
+  const Experiment experiment = load(reachConfig(extra));
+  REQUIRE(experiment.adapter);
+  REQUIRE(experiment.input);
+  CHECK(experiment.input->dim() == 2);
+  const auto out = tempDir("adapter_run");
+  const RunResult result = runExperiment(experiment, RunOptions{out, {}});
+  CHECK(result.ok);
+  const std::string summary = readFile(out + "/summary.json");
+  CHECK_THAT(summary, Catch::Contains("\"/tree/hand/reach\": {\"type\": \"rmp/spring_damper\", \"kind\": \"leaf\", "
+                                      "\"dim\": 3, \"mission\": true, \"final_weight\": 0.25}"));
+  const std::string log = readFile(out + "/log.csv");
+  CHECK_THAT(log, Catch::Contains(",u/0,u/1,"));
+  CHECK_THAT(log, Catch::Contains(",0.5,-1,"));
+  std::filesystem::remove_all(out);
+}
+
+TEST_CASE("an adapter that does not fit the tree is reported at its parameter", "[config][errors]") {
+  std::string yaml = reachConfig(std::string("plugins: [") + RMPKIT_TEST_PLUGIN_DIR + "/rmpkit_test_kinds.so]\n" +
+                                 "adapter: {type: test/switch_weights, params: {need_mission: true}}\n");
+  yaml.replace(yaml.find("mission: true"), 13, "mission: false");
+  CHECK_THAT(errorsOf(yaml), Catch::EndsWith(": error: /adapter (test/switch_weights): parameter 'need_mission' requires a "
+                                             "mission node, and the tree has none"));
+  CHECK_THAT(errorsOf(reachConfig("adapter: {type: rmp/damping}\n")),
+             Catch::Contains("error: /adapter: plugin 'rmp/damping' is a leaf policy, expected an adapter\n"
+                             "  note: known adapter ids: none"));
+}
+
+TEST_CASE("a run writes log.csv and summary.json that agree with a direct simulation", "[config][run]") {
+  const Experiment experiment = load(reachConfig());
+  const auto out = tempDir("run");
+  const RunResult result = runExperiment(experiment, RunOptions{out, {}});
+  REQUIRE(result.ok);
+  CHECK(result.steps == 250);
+  CHECK(result.stop_reason == "duration");
+
+  // The same tree stepped by hand, with semi-implicit Euler.
+  const RmpTree& tree = *experiment.tree;
+  TreeData data = tree.createData();
+  Eigen::VectorXd q = experiment.q0, v = experiment.qd0;
+  for (int k = 0; k < 250; ++k) {
+    v += 0.002 * tree.step(data, q, v, k * 0.002);
+    experiment.robot->integrate(q, v, 0.002, q);
+  }
+  CHECK((result.final_q - q).norm() < 1e-12);
+
+  const std::string log = readFile(out + "/log.csv");
+  std::istringstream lines(log);
+  std::string header;
+  std::getline(lines, header);
+  CHECK_THAT(header, Catch::StartsWith("t,q/panda_joint1,"));
+  CHECK_THAT(header, Catch::Contains(",qd/panda_joint7,weight/tree/hand,weight/tree/hand/reach,weight/tree/joints,"
+                                     "weight/tree/joints/damping,status/tree/hand/reach,status/tree/joints/damping,"
+                                     "condition"));
+  int rows = 0;
+  for (std::string line; std::getline(lines, line);) ++rows;
+  CHECK(rows == 250 / 10 + 1);
+  const std::string summary = readFile(out + "/summary.json");
+  for (const char* key : {"\"config\": \"test.yaml\"", "\"seed\": 0", "\"steps\": 250", "\"wall_time_s\": ",
+                          "\"final_q\": [", "\"nan_events\": 0", "\"joint_limit_violations\": 0", "\"status\": \"ok\""})
+    CHECK_THAT(summary, Catch::Contains(key));
+  std::filesystem::remove_all(out);
+}
+
+TEST_CASE("a leaf that turns NaN is left out, counted by path; max_faults makes the run fail", "[config][run]") {
+  const std::string plugins = std::string("plugins: [") + RMPKIT_TEST_PLUGIN_DIR + "]\n";
+  std::string yaml = reachConfig(plugins);
+  yaml.replace(yaml.find("  joints:"), 0, "  broken: {type: test/nan_after, params: {after: 0.1}}\n");
+  // A whole directory with broken test plugins is refused, with every problem.
+  CHECK_THAT(errorsOf(yaml), Catch::Contains("rmpkit_abi_mismatch.so: error: plugin ABI version 999") &&
+                                 Catch::Contains("rmpkit_not_a_plugin.so: error: not an rmpkit plugin library"));
+  yaml.replace(yaml.find(plugins), plugins.size(),
+               std::string("plugins: [") + RMPKIT_TEST_PLUGIN_DIR + "/rmpkit_test_kinds.so]\n");
+  const auto out = tempDir("nan_run");
+  const RunResult result = runExperiment(load(yaml), RunOptions{out, {}});
+  CHECK(result.ok);
+  CHECK(result.fault_events == 201);  // t = 0.1 ... 0.5 at dt 0.002
+  CHECK(result.final_q.allFinite());
+  CHECK_THAT(readFile(out + "/summary.json"), Catch::Contains("\"faults_by_node\": {\"/tree/broken\": 201}"));
+  CHECK_THAT(readFile(out + "/log.csv"), Catch::Contains(",non_finite,"));
+
+  const RunResult failed = runExperiment(load(yaml, {"simulation.max_faults=5"}), RunOptions{out, {}});
+  CHECK_FALSE(failed.ok);
+  CHECK(failed.stop_reason == "too_many_faults");
+  CHECK(failed.fault_events == 6);
+  CHECK_THAT(readFile(out + "/summary.json"), Catch::Contains("\"status\": \"failed\""));
+  std::filesystem::remove_all(out);
+}
+
+TEST_CASE("stop_speed ends a settled run early", "[config][run]") {
+  const Experiment experiment = load(reachConfig(), {"simulation.duration=5", "simulation.stop_speed=1e-3",
+                                                     "simulation.stop_hold=0.1"});
+  const RunResult result = runExperiment(experiment, RunOptions{"", {}});
+  CHECK(result.ok);
+  CHECK(result.stop_reason == "settled");
+  CHECK(result.t_end < 4.0);
+  CHECK(result.final_qd.norm() < 1e-3);
+}
+
+TEST_CASE("parseParameters validates a snippet against a schema", "[config]") {
+  ParamSchema schema;
+  schema.integer("count", "how many", "").min(1).defaultsTo(2LL);
+  schema.enumeration("mode", {"fast", "slow"}, "speed").defaultsTo(std::string("fast"));
+  schema.boolean("flag", "a switch").defaultsTo(false);
+  const Parameters p = parseParameters("{count: 3, mode: slow}", schema, "s.yaml");
+  CHECK(p.integer("count") == 3);
+  CHECK(p.string("mode") == "slow");
+  CHECK_FALSE(p.boolean("flag"));
+  REQUIRE_THROWS_WITH(parseParameters("{mode: slw}", schema, "s.yaml", "/x", "my/plugin"),
+                      "s.yaml:1:8: error: /x (my/plugin): parameter 'mode' is not a known choice; got 'slw', expected "
+                      "one of 'fast' or 'slow'\n  note: did you mean 'slow'?");
+  REQUIRE_THROWS_WITH(parseParameters("{count: 1.5}", schema, "s.yaml"),
+                      "s.yaml:1:9: error: parameter 'count' has the wrong type; got '1.5', expected an integer >= 1");
+  REQUIRE_THROWS_WITH(parseParameters("{flag: maybe}", schema, "s.yaml"),
+                      "s.yaml:1:8: error: parameter 'flag' has the wrong type; got 'maybe', expected true or false");
+}
