@@ -114,3 +114,23 @@ TEST_CASE("rmpkit plugins lists ids with kind, library and schema", "[cli][plugi
   CHECK_THAT(extra.out, Catch::Contains("test/switch_weights  (adapter)"));
   CHECK_THAT(extra.err, Catch::Contains("rmpkit_abi_mismatch.so: error: plugin ABI version 999, but this rmpkit has 1"));
 }
+
+TEST_CASE("docs/plugins is what rmpkit plugins --markdown generates from the schemas", "[cli][docs]") {
+  const auto out = std::filesystem::temp_directory_path() / ("rmpkit_docs_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(out);
+  const Run run = runCli("plugins --markdown " + out.string());
+  REQUIRE(run.exit_code == 0);
+  const auto committed = std::filesystem::path(rmpkit::test::sourcePath("docs/plugins"));
+  std::size_t pages = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
+    ++pages;
+    INFO(entry.path().filename().string() << ": regenerate with build/bin/rmpkit plugins --markdown docs/plugins");
+    std::ifstream generated(entry.path()), stored(committed / entry.path().filename());
+    REQUIRE(stored.good());
+    const std::string a((std::istreambuf_iterator<char>(generated)), std::istreambuf_iterator<char>());
+    const std::string b((std::istreambuf_iterator<char>(stored)), std::istreambuf_iterator<char>());
+    CHECK(a == b);
+  }
+  CHECK(pages >= 6);
+  std::filesystem::remove_all(out);
+}

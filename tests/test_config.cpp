@@ -131,7 +131,8 @@ TEST_CASE("a bad URDF is reported at the robot's urdf key with the URDF's own me
     CHECK(std::string(error.what()) ==
           "exp.yaml:2:9: error: /robot: cannot load the robot from '" + folder + "/r.urdf'\n"
           "  note: " + folder + "/r.urdf:4:23: error: joint 'j' names child link 'b', which does not exist\n"
-          "  note: did you mean 'a'?");
+          "  note: did you mean 'a'?\n"
+          "  note: the tree's checks that need the robot (frames, joints, dimensions) are skipped until it loads");
   }
   std::filesystem::remove_all(folder);
 }
@@ -160,8 +161,8 @@ TEST_CASE("an adapter that does not fit the tree is reported at its parameter", 
   std::string yaml = reachConfig(std::string("plugins: [") + RMPKIT_TEST_PLUGIN_DIR + "/rmpkit_test_kinds.so]\n" +
                                  "adapter: {type: test/switch_weights, params: {need_mission: true}}\n");
   yaml.replace(yaml.find("mission: true"), 13, "mission: false");
-  CHECK_THAT(errorsOf(yaml), Catch::EndsWith(": error: /adapter (test/switch_weights): parameter 'need_mission' requires a "
-                                             "mission node, and the tree has none"));
+  CHECK_THAT(errorsOf(yaml), Catch::EndsWith(": error: /adapter (test/switch_weights): parameter 'need_mission': the tree has "
+                                             "no mission node"));
   CHECK_THAT(errorsOf(reachConfig("adapter: {type: rmp/damping}\n")),
              Catch::Contains("error: /adapter: plugin 'rmp/damping' is a leaf policy, expected an adapter\n"
                              "  note: known adapter ids: none"));

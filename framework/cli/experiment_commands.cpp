@@ -1,6 +1,7 @@
 // `rmpkit check`, `describe`, `run` and `plugins`.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <unistd.h>
 
@@ -175,13 +176,54 @@ int runRunCommand(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+namespace {
+
+/// File name of a plugin's documentation page: "rmp/damping" -> "rmp_damping.md".
+std::string pageName(const std::string& id) {
+  std::string name = id;
+  for (char& c : name)
+    if (c == '/') c = '_';
+  return name + ".md";
+}
+
+/// One markdown page per plugin, generated from its schema, plus an index.
+void writeMarkdown(const PluginRegistry& registry, const std::string& directory) {
+  std::filesystem::create_directories(directory);
+  std::string index = "# Plugin reference\n\nGenerated from the plugins' schemas by `rmpkit plugins --markdown "
+                      "docs/plugins`; do not edit by hand.\n\n| id | kind | description |\n|---|---|---|\n";
+  for (const auto& id : registry.ids()) {
+    const RegisteredPlugin& plugin = *registry.find(id);
+    index += "| [`" + id + "`](" + pageName(id) + ") | " + pluginKindName(plugin.entry->kind) + " | " +
+             plugin.entry->description + " |\n";
+    std::string page = "# `" + id + "`\n\n" + std::string(pluginKindName(plugin.entry->kind)) + ": " +
+                       plugin.entry->description + "\n\nLibrary: `" +
+                       std::filesystem::path(plugin.library_path).filename().string() + "`\n\n";
+    if (plugin.schema.specs().empty()) {
+      page += "No parameters.\n";
+    } else {
+      page += "| parameter | expected | unit | default | description |\n|---|---|---|---|---|\n";
+      for (const auto& spec : plugin.schema.specs())
+        page += "| `" + spec.name() + "` | " + spec.expected() + " | " + spec.unit() + " | " +
+                (spec.isRequired() ? std::string("required")
+                                   : (spec.defaultValue() ? "`" + ParamSpec::format(*spec.defaultValue()) + "`" : "")) +
+                " | " + spec.description() + " |\n";
+    }
+    std::ofstream(directory + "/" + pageName(id)) << page;
+  }
+  std::ofstream(directory + "/README.md") << index;
+}
+
+}  // namespace
+
 int runPluginsCommand(const std::vector<std::string>& args) {
-  const std::string usage = "usage: rmpkit plugins [--json] [--plugin-dir DIR]...\n";
+  const std::string usage = "usage: rmpkit plugins [--json | --markdown DIR] [--plugin-dir DIR]...\n";
   bool json = false;
+  std::string markdown_dir;
   PluginRegistry registry;
   std::vector<std::string> extra;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--json") json = true;
+    else if (args[i] == "--markdown" && i + 1 < args.size()) markdown_dir = args[++i];
     else if (args[i] == "--plugin-dir" && i + 1 < args.size()) extra.push_back(args[++i]);
     else if (args[i] == "--help" || args[i] == "-h") {
       std::cout << usage;
@@ -204,7 +246,10 @@ int runPluginsCommand(const std::vector<std::string>& args) {
     }
   }
   for (const auto& problem : problems) std::cerr << problem << "\n";
-  if (json) {
+  if (!markdown_dir.empty()) {
+    writeMarkdown(registry, markdown_dir);
+    std::cout << "wrote " << registry.ids().size() + 1 << " pages to " << markdown_dir << "\n";
+  } else if (json) {
     JsonWriter out;
     out.beginObject().key("plugins").beginArray();
     for (const auto& id : registry.ids()) {

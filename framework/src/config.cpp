@@ -86,7 +86,7 @@ ParamSchema obstacleSchema(const std::string& type) {
   s.enumeration("type", {"sphere", "box", "cylinder", "capsule", "plane", "mesh"}, "shape").required();
   s.vector("position", 3, "origin of the obstacle frame in the world", "m").defaultsTo(std::vector<double>{0, 0, 0});
   s.vector("rpy", 3, "roll, pitch, yaw of the obstacle frame", "rad").defaultsTo(std::vector<double>{0, 0, 0});
-  if (type == "sphere" || type == "cylinder" || type == "capsule") s.number("radius", "radius", "m").required().min(0, true);
+  if (type == "sphere" || type == "cylinder" || type == "capsule") s.number("radius", "sphere, cylinder or capsule radius", "m").required().min(0, true);
   if (type == "cylinder" || type == "capsule")
     s.number("length", "length along the frame's z axis", "m").required().min(0, true);
   if (type == "box") s.vector("size", 3, "full side lengths", "m").required().min(0, true);
@@ -104,6 +104,29 @@ Pose poseFromPositionRpy(const Eigen::VectorXd& position, const Eigen::VectorXd&
             Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
                .toRotationMatrix();
   return pose;
+}
+
+/// map[key] without yaml-cpp's traps: an undefined (but valid) node when map is not a mapping or lacks the key.
+YAML::Node child(const YAML::Node& map, const std::string& key) {
+  if (!map.IsDefined() || !map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& const_map = map;
+  YAML::Node value = const_map[key];
+  if (!value.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+  return value;
+}
+
+/// The key node of map[key] (to point at the key itself), or map when absent.
+YAML::Node keyOf(const YAML::Node& map, const std::string& key) {
+  if (map.IsDefined() && map.IsMap())
+    for (auto it = map.begin(); it != map.end(); ++it)
+      if (it->first.IsScalar() && it->first.Scalar() == key) return it->first;
+  return map;
+}
+
+std::string number(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
 }
 
 std::string describeFound(const YAML::Node& node) {
@@ -238,6 +261,19 @@ class Loader {
           }
           numbers.push_back(number);
         }
+        // An entry out of bounds or not finite is pointed at by itself.
+        for (std::size_t i = 0; i < numbers.size(); ++i) {
+          ParamSpec entry(spec.name(), ParamType::Number, "", "");
+          if (spec.lowerBound()) entry.min(*spec.lowerBound(), spec.lowerExclusive());
+          if (spec.upperBound()) entry.max(*spec.upperBound(), spec.upperExclusive());
+          const std::string complaint = entry.check(numbers[i]);
+          if (!complaint.empty()) {
+            error(value[i], yaml_path + "." + std::to_string(i), path, plugin,
+                  what + " entry " + std::to_string(i) + " " + complaint + "; got " + value[i].Scalar() + ", expected " +
+                      spec.expected());
+            return std::nullopt;
+          }
+        }
         result = numbers;
         break;
       }
@@ -284,17 +320,19 @@ class Loader {
     const bool is_map = map.IsDefined() && !map.IsNull() && map.IsMap();
     if (map.IsDefined() && !map.IsNull() && !map.IsMap()) {
       error(map, yaml_path, path, plugin, std::string("expected a mapping of ") + nouns + "; got " + describeFound(map));
+      *ok = false;
+      return parameters;
     } else if (is_map) {
       checkKeys(map, schema.names(), yaml_path, path, plugin, noun, nouns);
     }
     for (const auto& spec : schema.specs()) {
-      const YAML::Node value = is_map ? map[spec.name()] : YAML::Node();
+      const YAML::Node value = is_map ? child(map, spec.name()) : YAML::Node(YAML::NodeType::Undefined);
       const std::string value_path = yaml_path.empty() ? spec.name() : yaml_path + "." + spec.name();
-      if (value.IsDefined() && !(value.IsNull() && spec.type() != ParamType::String)) {
+      if (value.IsDefined() && !value.IsNull()) {
         if (auto converted = convert(value, spec, value_path, path, plugin, noun)) parameters.set(spec.name(), *converted);
       } else if (spec.isRequired()) {
         std::string expected = spec.expected() + (spec.unit().empty() ? "" : " (" + spec.unit() + ")");
-        error(is_map ? map : owner, is_map ? yaml_path : value_path, path, plugin,
+        error(is_map ? map : owner, yaml_path, path, plugin,
               std::string("missing required ") + noun + " '" + spec.name() + "'; expected " + expected,
               {spec.name() + ": " + spec.description()});
       } else if (spec.defaultValue()) {
@@ -310,10 +348,19 @@ class Loader {
                          const std::string& yaml_path, const std::string& path, const std::string& plugin) {
     std::vector<std::string> notes;
     if (!problem.note().empty()) notes.push_back(problem.note());
-    const bool located = !problem.parameter().empty() && params.IsMap() && params[problem.parameter()].IsDefined();
-    const YAML::Node at = located ? params[problem.parameter()] : fallback;
-    const std::string at_path = located ? yaml_path + ".params." + problem.parameter() : yaml_path;
-    const std::string prefix = problem.parameter().empty() ? "" : "parameter '" + problem.parameter() + "' ";
+    YAML::Node at = fallback;
+    std::string at_path = yaml_path;
+    const YAML::Node value = problem.parameter().empty() ? YAML::Node(YAML::NodeType::Undefined)
+                                                         : child(params, problem.parameter());
+    if (value.IsDefined()) {
+      at = value;
+      at_path = yaml_path + ".params." + problem.parameter();
+      if (problem.index() >= 0 && value.IsSequence() && static_cast<std::size_t>(problem.index()) < value.size()) {
+        at = value[static_cast<std::size_t>(problem.index())];
+        at_path += "." + std::to_string(problem.index());
+      }
+    }
+    const std::string prefix = problem.parameter().empty() ? "" : "parameter '" + problem.parameter() + "': ";
     error(at, at_path, path, plugin, prefix + problem.what(), notes);
   }
 
@@ -362,8 +409,9 @@ class TreeBuilder {
                     "a tree node must be a mapping with 'type'; got " + describeFound(node));
       return;
     }
-    bool ok = loader_.checkKeys(node, kNodeKeys, yaml_path, path, "", "key", "keys");
-    const YAML::Node type_node = node["type"];
+    const YAML::Node type_node = child(node, "type");
+    const std::string known_id = type_node.IsDefined() && type_node.IsScalar() ? type_node.Scalar() : "";
+    bool ok = loader_.checkKeys(node, kNodeKeys, yaml_path, path, known_id, "key", "keys");
     std::string id;
     const RegisteredPlugin* plugin = nullptr;
     if (!type_node.IsDefined() || !type_node.IsScalar()) {
@@ -400,7 +448,7 @@ class TreeBuilder {
     attributes.boolean("enabled", "whether the node takes part").defaultsTo(true);
     attributes.boolean("mission", "a mission policy an adapter may reweight").defaultsTo(false);
     for (const auto& spec : attributes.specs()) {
-      const YAML::Node value = node[spec.name()];
+      const YAML::Node value = child(node, spec.name());
       if (!value.IsDefined()) continue;
       if (auto converted = loader_.convert(value, spec, yaml_path + "." + spec.name(), path, id, "key")) {
         if (spec.name() == "weight") options.weight = std::get<double>(*converted);
@@ -412,12 +460,12 @@ class TreeBuilder {
     }
 
     Parameters params;
-    const YAML::Node params_node = node["params"];
+    const YAML::Node params_node = child(node, "params");
     if (plugin != nullptr)
       params = loader_.validate(params_node, type_node, plugin->schema, yaml_path + ".params", path, id, "parameter",
                                 "parameters", &ok);
 
-    const YAML::Node children = node["children"];
+    const YAML::Node children = child(node, "children");
     const bool has_children = children.IsDefined() && !children.IsNull() && !(children.IsMap() && children.size() == 0);
     if (plugin != nullptr && plugin->entry->kind == PluginKind::LeafPolicy && has_children) {
       loader_.error(children, yaml_path + ".children", path, id,
@@ -476,6 +524,11 @@ void applyOverride(YAML::Node& root, const std::string& expression, Loader& load
     return;
   }
   const std::string path = expression.substr(0, equals);
+  if (equals + 1 == expression.size()) {
+    loader.diagnostics.push_back(Diagnostic{"--set " + expression, "", "", "the value is empty; expected PATH=VALUE "
+                                            "(write PATH='' for an empty string)", {}});
+    return;
+  }
   YAML::Node value;
   try {
     value = YAML::Load(expression.substr(equals + 1));
@@ -496,31 +549,56 @@ void applyOverride(YAML::Node& root, const std::string& expression, Loader& load
   YAML::Node current;
   current.reset(root);
   enum class Level { Plain, TreeNodes, TreeNode } level = Level::Plain;
+  std::string normalized;  // the path as the validator names it: child nodes without 'children'
+  auto fail = [&](const std::string& message, std::vector<std::string> notes = {}) {
+    loader.diagnostics.push_back(Diagnostic{"--set " + expression, "", "", message, std::move(notes)});
+  };
+  auto isIndex = [](const std::string& text) {
+    return !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const std::string& key = segments[i];
     const bool last = i + 1 == segments.size();
     if (level == Level::TreeNode && std::find(kNodeKeys.begin(), kNodeKeys.end(), key) == kNodeKeys.end()) {
       // A child addressed by name directly under its parent node: go through 'children'.
-      if (!current["children"].IsDefined() || !current["children"].IsMap())
-        current["children"] = YAML::Node(YAML::NodeType::Map);
-      YAML::Node children = current["children"];
+      YAML::Node children = child(current, "children");
+      if (!children.IsDefined() || !children.IsMap()) {
+        fail("'" + normalized + "' has no child node '" + key + "'",
+             {"a node's keys are: type, params, weight, enabled, mission, children"});
+        return;
+      }
       current.reset(children);
       level = Level::TreeNodes;
     }
-    const Level next_level = (i == 0 && key == "tree")                    ? Level::TreeNodes
-                             : level == Level::TreeNodes                   ? Level::TreeNode
-                             : (level == Level::TreeNode && key == "children") ? Level::TreeNodes
-                                                                           : Level::Plain;
-    if (current.IsSequence()) {
-      std::size_t index = current.size();
-      try {
-        index = std::stoul(key);
-      } catch (const std::exception&) {
+    if (level == Level::TreeNode && key == "children") {
+      level = Level::TreeNodes;
+      YAML::Node children = child(current, "children");
+      if (!children.IsDefined() || !children.IsMap()) {
+        fail("'" + normalized + "' has no children");
+        return;
       }
+      current.reset(children);
+      continue;
+    }
+    if (level == Level::TreeNodes && !child(current, key).IsDefined()) {
+      std::vector<std::string> names;
+      if (current.IsMap())
+        for (auto it = current.begin(); it != current.end(); ++it) names.push_back(it->first.Scalar());
+      const auto near = nearestNames(key, names);
+      std::string under = "/" + normalized;
+      std::replace(under.begin(), under.end(), '.', '/');
+      fail("there is no node '" + key + "' under '" + under + "'",
+           near.empty() ? std::vector<std::string>{} : std::vector<std::string>{"did you mean " + quotedList(near) + "?"});
+      return;
+    }
+    normalized += (normalized.empty() ? "" : ".") + key;
+    const Level next_level = (i == 0 && key == "tree")  ? Level::TreeNodes
+                             : level == Level::TreeNodes ? Level::TreeNode
+                                                         : Level::Plain;
+    if (current.IsSequence()) {
+      const std::size_t index = isIndex(key) ? std::stoul(key) : current.size();
       if (index >= current.size()) {
-        loader.diagnostics.push_back(Diagnostic{"--set " + expression, "", "", "'" + key +
-                                                "' is not an index of the list it names (" +
-                                                std::to_string(current.size()) + " entries)", {}});
+        fail("'" + key + "' is not an index of the list it names (" + std::to_string(current.size()) + " entries)");
         return;
       }
       if (last) {
@@ -530,19 +608,24 @@ void applyOverride(YAML::Node& root, const std::string& expression, Loader& load
         current.reset(next);
       }
     } else if (!current.IsMap()) {
-      loader.diagnostics.push_back(Diagnostic{"--set " + expression, "", "", "'" + key +
-                                              "' cannot be set: what contains it is not a mapping", {}});
+      fail("'" + key + "' cannot be set: what contains it is not a mapping");
       return;
     } else if (last) {
       current[key] = value;
     } else {
-      if (!current[key].IsDefined() || current[key].IsNull()) current[key] = YAML::Node(YAML::NodeType::Map);
+      if (!child(current, key).IsDefined() || child(current, key).IsNull()) {
+        if (isIndex(segments[i + 1])) {
+          fail("'" + normalized + "' does not exist, so its entry " + segments[i + 1] + " cannot be set");
+          return;
+        }
+        current[key] = YAML::Node(YAML::NodeType::Map);
+      }
       YAML::Node next = current[key];
       current.reset(next);
     }
     level = next_level;
   }
-  applied.emplace_back(path, expression);
+  applied.emplace_back(normalized, expression);
 }
 
 Experiment build(const std::string& yaml, const std::string& source, const std::string& base_dir,
@@ -572,14 +655,14 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
   experiment.config_file = source;
   loader.checkKeys(root, kTopKeys, "", "", "", "key", "top-level keys");
   for (const char* required : {"robot", "tree", "simulation"})
-    if (!root[required].IsDefined())
+    if (!child(root, required).IsDefined())
       loader.error(root, required, "", "", std::string("missing required section '") + required + "'");
 
   // Seed.
-  if (root["seed"].IsDefined()) {
+  if (child(root, "seed").IsDefined()) {
     ParamSchema seed_schema;
     seed_schema.integer("seed", "random seed", "").min(0);
-    if (auto seed = loader.convert(root["seed"], *seed_schema.find("seed"), "seed", "/seed", "", "key"))
+    if (auto seed = loader.convert(child(root, "seed"), *seed_schema.find("seed"), "seed", "/seed", "", "key"))
       experiment.seed = static_cast<unsigned long long>(std::get<long long>(*seed));
   }
   if (options.seed) experiment.seed = *options.seed;
@@ -593,7 +676,7 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
       for (const auto& line : problem.problems()) loader.diagnostics.push_back(Diagnostic{source, "", "", "while loading the default plugins: " + line, {}});
     }
   }
-  if (const YAML::Node plugins = root["plugins"]; plugins.IsDefined()) {
+  if (const YAML::Node plugins = child(root, "plugins"); plugins.IsDefined()) {
     if (!plugins.IsSequence()) {
       loader.error(plugins, "plugins", "/plugins", "", "expected a list of plugin directories or library files; got " +
                    describeFound(plugins));
@@ -609,8 +692,14 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
           if (std::filesystem::is_directory(path, error)) experiment.registry->loadDirectory(path);
           else experiment.registry->loadLibrary(path);
         } catch (const PluginLoadError& problem) {
-          for (const auto& line : problem.problems())
-            loader.error(plugins[i], "plugins." + std::to_string(i), "/plugins", "", line);
+          std::vector<std::string> notes;
+          for (const auto& line : problem.problems()) {
+            std::stringstream split(line);
+            std::string part;
+            while (std::getline(split, part)) notes.push_back(part.rfind("  note: ", 0) == 0 ? part.substr(8) : part);
+          }
+          loader.error(plugins[i], "plugins." + std::to_string(i), "/plugins", "",
+                       "cannot load plugins from '" + path + "'", notes);
         }
       }
     }
@@ -618,12 +707,21 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
 
   // Robot.
   const ParamSchema robot_schema = robotSchema();
-  const YAML::Node robot_node = root["robot"];
+  const YAML::Node robot_node = child(root, "robot");
   Parameters robot_params;
   bool robot_ok = robot_node.IsDefined();
+  const std::size_t robot_diagnostics = loader.diagnostics.size();
   if (robot_node.IsDefined())
-    robot_params = loader.validate(robot_node, robot_node, robot_schema, "robot", "/robot", "", "key", "keys", &robot_ok);
-  if (robot_ok) {
+    robot_params = loader.validate(robot_node, keyOf(root, "robot"), robot_schema, "robot", "/robot", "", "key", "keys",
+                                   &robot_ok);
+  // q0 and qd0 problems do not stop the robot from loading; the other keys do.
+  const bool loadable = robot_node.IsDefined() && robot_params.has("urdf") && robot_params.has("floating_base") &&
+                        robot_params.has("base_position") && robot_params.has("base_rpy");
+  if (!loadable && loader.diagnostics.size() > robot_diagnostics)
+    loader.diagnostics.back().notes.push_back(
+        "the tree's checks that need the robot (frames, joints, dimensions) are skipped until it loads");
+  (void)robot_ok;
+  if (loadable) {
     RobotLoadOptions load;
     load.floating_base = robot_params.boolean("floating_base");
     load.root_pose = poseFromPositionRpy(robot_params.vector("base_position"), robot_params.vector("base_rpy"));
@@ -634,17 +732,19 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
       std::stringstream lines(problem.what());
       std::string line;
       while (std::getline(lines, line)) notes.push_back(line.rfind("  note: ", 0) == 0 ? line.substr(8) : line);
-      loader.error(robot_node["urdf"], "robot.urdf", "/robot", "", "cannot load the robot from '" +
+      notes.push_back("the tree's checks that need the robot (frames, joints, dimensions) are skipped until it loads");
+      loader.error(child(robot_node, "urdf"), "robot.urdf", "/robot", "", "cannot load the robot from '" +
                    robot_params.string("urdf") + "'", notes);
     }
   }
   if (experiment.robot) {
     const RobotModel& robot = *experiment.robot;
-    const Eigen::VectorXd q0 = robot_params.vector("q0"), qd0 = robot_params.vector("qd0");
+    const Eigen::VectorXd q0 = robot_params.has("q0") ? robot_params.vector("q0") : Eigen::VectorXd();
+    const Eigen::VectorXd qd0 = robot_params.has("qd0") ? robot_params.vector("qd0") : Eigen::VectorXd();
     experiment.q0 = q0.size() == 0 ? robot.neutralConfiguration() : q0;
     experiment.qd0 = qd0.size() == 0 ? Eigen::VectorXd::Zero(robot.nv()) : qd0;
     if (q0.size() != 0 && q0.size() != robot.nq()) {
-      loader.error(robot_node["q0"], "robot.q0", "/robot", "", "key 'q0' has the wrong size; got " +
+      loader.error(child(robot_node, "q0"), "robot.q0", "/robot", "", "key 'q0' has the wrong size; got " +
                    std::to_string(q0.size()) + " values, expected nq = " + std::to_string(robot.nq()) + " for robot '" +
                    robot.name() + "'", {"configuration order: " + [&] {
                      std::string names;
@@ -655,24 +755,29 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
     } else {
       for (const auto& joint : robot.joints())
         if (joint.type == JointType::Floating && std::abs(experiment.q0.segment<4>(joint.q_index + 3).norm() - 1.0) > 1e-6)
-          loader.error(robot_node["q0"], "robot.q0", "/robot", "", "key 'q0': the quaternion of floating joint '" +
+          loader.error(child(robot_node, "q0"), "robot.q0", "/robot", "", "key 'q0': the quaternion of floating joint '" +
                        joint.name + "' is not of unit norm; got norm " +
-                       std::to_string(experiment.q0.segment<4>(joint.q_index + 3).norm()) + ", expected 1 (qw qx qy qz)");
+                       number(experiment.q0.segment<4>(joint.q_index + 3).norm()) + ", expected 1 (qw qx qy qz)");
     }
     if (qd0.size() != 0 && qd0.size() != robot.nv()) {
-      loader.error(robot_node["qd0"], "robot.qd0", "/robot", "", "key 'qd0' has the wrong size; got " +
-                   std::to_string(qd0.size()) + " values, expected nv = " + std::to_string(robot.nv()));
+      loader.error(child(robot_node, "qd0"), "robot.qd0", "/robot", "", "key 'qd0' has the wrong size; got " +
+                   std::to_string(qd0.size()) + " values, expected nv = " + std::to_string(robot.nv()) + " for robot '" +
+                   robot.name() + "'", {"velocity order: " + [&] {
+                     std::string names;
+                     for (const auto& n : robot.velocityNames()) names += (names.empty() ? "" : ", ") + n;
+                     return names;
+                   }()});
       experiment.qd0 = Eigen::VectorXd::Zero(robot.nv());
     }
   }
 
   // Simulation (before the tree: it holds the tree options).
   const ParamSchema simulation_schema = simulationSchema();
-  const YAML::Node simulation_node = root["simulation"];
+  const YAML::Node simulation_node = child(root, "simulation");
   TreeOptions tree_options;
   if (simulation_node.IsDefined()) {
     bool simulation_ok = true;
-    const Parameters p = loader.validate(simulation_node, simulation_node, simulation_schema, "simulation",
+    const Parameters p = loader.validate(simulation_node, keyOf(root, "simulation"), simulation_schema, "simulation",
                                          "/simulation", "", "key", "keys", &simulation_ok);
     if (simulation_ok) {
       auto& s = experiment.simulation;
@@ -688,16 +793,16 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
       tree_options.condition_estimate =
           p.string("condition_estimate") == "exact" ? ConditionEstimate::Exact : ConditionEstimate::CholeskyDiagonal;
       if (s.dt > s.duration)
-        loader.error(simulation_node["dt"], "simulation.dt", "/simulation", "", "key 'dt' is longer than the run; got " +
-                     std::to_string(s.dt) + " s, expected at most duration = " + std::to_string(s.duration) + " s");
+        loader.error(child(simulation_node, "dt"), "simulation.dt", "/simulation", "", "key 'dt' is longer than the run; got " +
+                     number(s.dt) + " s, expected at most duration = " + number(s.duration) + " s");
     }
   }
 
   // Outputs.
-  if (const YAML::Node outputs = root["outputs"]; outputs.IsDefined()) {
+  if (const YAML::Node outputs = child(root, "outputs"); outputs.IsDefined()) {
     const ParamSchema outputs_schema = outputsSchema();
     bool outputs_ok = true;
-    const Parameters p = loader.validate(outputs, outputs, outputs_schema, "outputs", "/outputs", "", "key", "keys", &outputs_ok);
+    const Parameters p = loader.validate(outputs, keyOf(root, "outputs"), outputs_schema, "outputs", "/outputs", "", "key", "keys", &outputs_ok);
     if (outputs_ok) {
       experiment.outputs.log = p.boolean("log");
       experiment.outputs.log_every = p.integer("log_every");
@@ -705,9 +810,9 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
   }
 
   // World.
-  if (const YAML::Node world = root["world"]; world.IsDefined() && !world.IsNull()) {
+  if (const YAML::Node world = child(root, "world"); world.IsDefined() && !world.IsNull()) {
     if (loader.checkKeys(world, {"obstacles"}, "world", "/world", "", "key", "keys")) {
-      const YAML::Node obstacles = world["obstacles"];
+      const YAML::Node obstacles = child(world, "obstacles");
       if (obstacles.IsDefined() && !obstacles.IsSequence()) {
         loader.error(obstacles, "world.obstacles", "/world/obstacles", "", "expected a list of obstacles; got " + describeFound(obstacles));
       } else if (obstacles.IsDefined()) {
@@ -717,19 +822,35 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
           const std::string yaml_path = "world.obstacles." + std::to_string(i);
           const std::string path = "/world/obstacles/" + std::to_string(i);
           std::string type;
-          if (obstacle.IsMap() && obstacle["type"].IsScalar()) type = obstacle["type"].Scalar();
           bool obstacle_ok = true;
+          // The type selects the schema: check it alone first, so that a wrong type gives one error.
+          const YAML::Node type_node = child(obstacle, "type");
+          if (obstacle.IsMap() && !type_node.IsDefined()) {
+            loader.error(obstacle, yaml_path, path, "", "missing required key 'type'; expected one of 'sphere', 'box', "
+                         "'cylinder', 'capsule', 'plane' or 'mesh'", {"the type decides which other keys apply"});
+            continue;
+          }
+          if (obstacle.IsMap() && type_node.IsDefined()) {
+            const ParamSchema any_type = obstacleSchema("");
+            if (auto checked = loader.convert(type_node, *any_type.find("type"), yaml_path + ".type", path, "", "key"))
+              type = std::get<std::string>(*checked);
+            else
+              continue;
+          }
           const ParamSchema schema = obstacleSchema(type);
           Parameters p = loader.validate(obstacle, obstacle, schema, yaml_path, path, "", "key", "keys", &obstacle_ok);
           if (!obstacle_ok) continue;
           if (!names.insert(p.string("name")).second) {
-            loader.error(obstacle["name"], yaml_path + ".name", path, "", "obstacle name '" + p.string("name") + "' is used twice");
+            loader.error(child(obstacle, "name"), yaml_path + ".name", path, "", "obstacle name '" + p.string("name") + "' is used twice");
             continue;
           }
           if (type == "mesh") {
             std::error_code error;
-            if (!std::filesystem::is_regular_file(p.string("file"), error))
-              loader.error(obstacle["file"], yaml_path + ".file", path, "", "mesh file '" + p.string("file") + "' does not exist");
+            if (!std::filesystem::exists(p.string("file"), error))
+              loader.error(child(obstacle, "file"), yaml_path + ".file", path, "", "mesh file '" + p.string("file") + "' does not exist");
+            else if (!std::filesystem::is_regular_file(p.string("file"), error))
+              loader.error(child(obstacle, "file"), yaml_path + ".file", path, "", "mesh file '" + p.string("file") +
+                           "' is not a regular file");
           }
           experiment.obstacles.push_back(
               ObstacleConfig{p.string("name"), type, poseFromPositionRpy(p.vector("position"), p.vector("rpy")), p});
@@ -739,7 +860,7 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
   }
 
   // Tree.
-  const YAML::Node tree_node = root["tree"];
+  const YAML::Node tree_node = child(root, "tree");
   if (experiment.robot) experiment.tree = std::make_shared<RmpTree>(experiment.robot, tree_options);
   if (tree_node.IsDefined()) {
     TreeBuilder builder(loader, experiment);
@@ -751,14 +872,16 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
 
   // Adapter and input source: {type, params}.
   auto pluginSection = [&](const char* section, PluginKind kind, auto create, std::string* id_out) {
-    const YAML::Node node = root[section];
+    const YAML::Node node = child(root, section);
     if (!node.IsDefined() || node.IsNull()) return;
     const std::string path = std::string("/") + section;
     if (!loader.checkKeys(node, kPluginSectionKeys, section, path, "", "key", "keys")) return;
-    const YAML::Node type_node = node["type"];
+    const YAML::Node type_node = child(node, "type");
     if (!type_node.IsDefined() || !type_node.IsScalar()) {
-      loader.error(type_node.IsDefined() ? type_node : node, std::string(section) + ".type", path, "",
-                   "missing required key 'type'; expected the id of an " + std::string(pluginKindName(kind)));
+      loader.error(type_node.IsDefined() ? type_node : keyOf(root, section), std::string(section) + ".type", path, "",
+                   type_node.IsDefined() ? "'type' must be a plugin id; got " + describeFound(type_node)
+                                         : "missing required key 'type'; expected the id of an " +
+                                               std::string(pluginKindName(kind)));
       return;
     }
     const std::string id = type_node.Scalar();
@@ -782,7 +905,7 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
       return;
     }
     bool section_ok = true;
-    const Parameters params = loader.validate(node["params"], type_node, plugin->schema, std::string(section) + ".params",
+    const Parameters params = loader.validate(child(node, "params"), type_node, plugin->schema, std::string(section) + ".params",
                                               path, id, "parameter", "parameters", &section_ok);
     if (!section_ok || !experiment.tree) return;
     const ParentSpace none{};
@@ -791,7 +914,7 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
       create(id, context);
       *id_out = id;
     } catch (const ParameterError& problem) {
-      loader.reportPluginError(problem, node["params"], type_node, section, path, id);
+      loader.reportPluginError(problem, child(node, "params"), type_node, section, path, id);
     } catch (const std::exception& problem) {
       loader.error(type_node, std::string(section) + ".type", path, id, std::string("cannot be created: ") + problem.what());
     }

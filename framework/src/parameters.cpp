@@ -223,8 +223,8 @@ std::vector<std::string> ParamSchema::checkDefaults() const {
   return problems;
 }
 
-ParameterError::ParameterError(std::string parameter, const std::string& message, std::string note)
-    : Error(message), parameter_(std::move(parameter)), note_(std::move(note)) {}
+ParameterError::ParameterError(std::string parameter, const std::string& message, std::string note, int index)
+    : Error(message), parameter_(std::move(parameter)), note_(std::move(note)), index_(index) {}
 
 template <typename T>
 const T& Parameters::get(const std::string& name) const {

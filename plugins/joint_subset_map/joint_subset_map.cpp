@@ -16,17 +16,18 @@ std::vector<std::string> checkedJoints(const rmpkit::PluginContext& context) {
   if (joints.empty()) throw rmpkit::ParameterError("joints", "robot '" + robot.name() + "' has no 1-DoF joint to select");
   std::vector<std::string> names;
   for (const auto& joint : robot.joints()) names.push_back(joint.name);
-  for (const auto& name : joints) {
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    const std::string& name = joints[k];
     const auto index = robot.findJoint(name);
     if (!index) {
       const std::string note = rmpkit::suggestionNote(name, names, "its joints");
-      throw rmpkit::ParameterError("joints", "names joint '" + name + "', which robot '" + robot.name() +
-                                   "' does not have", note.substr(note.find("note: ") + 6));
+      throw rmpkit::ParameterError("joints", "robot '" + robot.name() + "' has no joint '" + name + "'",
+                                   note.substr(note.find("note: ") + 6), static_cast<int>(k));
     }
     if (robot.joints()[*index].nv != 1)
-      throw rmpkit::ParameterError("joints", "names joint '" + name + "', which is " +
+      throw rmpkit::ParameterError("joints", "joint '" + name + "' is " +
                                    rmpkit::jointTypeName(robot.joints()[*index].type) +
-                                   "; expected revolute, continuous or prismatic joints");
+                                   "; expected revolute, continuous or prismatic joints", "", static_cast<int>(k));
   }
   return joints;
 }

@@ -30,11 +30,11 @@ TEST_CASE("map/joint_subset names unknown and fixed joints", "[joint_subset_map]
     test::mapFromYaml("map/joint_subset", "{joints: [panda_joint1, panda_jiont2]}", test::robotRoot(*robot), robot);
     FAIL("expected an error");
   } catch (const ParameterError& error) {
-    CHECK(std::string(error.what()) == "names joint 'panda_jiont2', which robot 'panda' does not have");
+    CHECK(std::string(error.what()) == "robot 'panda' has no joint 'panda_jiont2'");
     CHECK(error.note() == "did you mean 'panda_joint2'?");
   }
   REQUIRE_THROWS_WITH(test::mapFromYaml("map/joint_subset", "{joints: [panda_joint8]}", test::robotRoot(*robot), robot),
-                      "names joint 'panda_joint8', which is fixed; expected revolute, continuous or prismatic joints");
+                      "joint 'panda_joint8' is fixed; expected revolute, continuous or prismatic joints");
   REQUIRE_THROWS_WITH(test::mapFromYaml("map/joint_subset", "{joints: panda_joint1}", test::robotRoot(*robot), robot),
                       "params.yaml:1:10: error: /tree/test (map/joint_subset): parameter 'joints' has the wrong type; "
                       "got 'panda_joint1', expected a list of strings");

@@ -20,7 +20,7 @@ std::string checkedLink(const rmpkit::PluginContext& context) {
     std::vector<std::string> names;
     for (const auto& l : robot.links()) names.push_back(l.name);
     const std::string note = rmpkit::suggestionNote(link, names, "its frames");
-    throw rmpkit::ParameterError("link", "names frame '" + link + "', which robot '" + robot.name() + "' does not have",
+    throw rmpkit::ParameterError("link", "robot '" + robot.name() + "' has no frame '" + link + "'",
                                  note.substr(note.find("note: ") + 6));
   }
   return link;

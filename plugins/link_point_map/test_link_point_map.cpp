@@ -30,7 +30,7 @@ TEST_CASE("map/link_point on every robot against finite differences", "[link_poi
 TEST_CASE("map/link_point names an unknown frame with the nearest ones", "[link_point_map]") {
   const auto robot = test::loadRobot("panda/panda.urdf");
   REQUIRE_THROWS_WITH(test::mapFromYaml("map/link_point", "{link: panda_hand}", test::robotRoot(*robot), robot),
-                      "names frame 'panda_hand', which robot 'panda' does not have");
+                      "robot 'panda' has no frame 'panda_hand'");
   try {
     test::mapFromYaml("map/link_point", "{link: panda_hand}", test::robotRoot(*robot), robot);
   } catch (const ParameterError& error) {

@@ -11,9 +11,9 @@ namespace {
 Eigen::VectorXd checkedGoal(const rmpkit::PluginContext& context) {
   const Eigen::VectorXd goal = context.params.vector("goal");
   if (goal.size() != context.parent.velocity_dim)
-    throw rmpkit::ParameterError("goal", "has " + std::to_string(goal.size()) + " entries, but the space it acts on ('" +
-                                 context.node_path.substr(0, context.node_path.rfind('/')) + "') has dimension " +
-                                 std::to_string(context.parent.velocity_dim));
+    throw rmpkit::ParameterError("goal", "got " + std::to_string(goal.size()) + " entries, expected " +
+                                 std::to_string(context.parent.velocity_dim) + " (the dimension of the space it acts on, '" +
+                                 context.node_path.substr(0, context.node_path.rfind('/')) + "')");
   return goal;
 }
 

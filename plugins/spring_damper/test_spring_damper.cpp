@@ -30,7 +30,7 @@ TEST_CASE("rmp/spring_damper rejects bad parameters with located messages", "[sp
                       "params.yaml:1:21: error: /tree/test (rmp/spring_damper): parameter 'k_p' must be > 0; got 0, "
                       "expected a number > 0");
   REQUIRE_THROWS_WITH(test::leafFromYaml("rmp/spring_damper", "{goal: [0, 0, 0]}", test::vectorSpace(2)),
-                      "has 3 entries, but the space it acts on ('/tree') has dimension 2");
+                      "got 3 entries, expected 2 (the dimension of the space it acts on, '/tree')");
 }
 
 TEST_CASE("rmp/spring_damper pulls towards its goal and is at rest there", "[spring_damper]") {

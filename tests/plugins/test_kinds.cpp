@@ -23,7 +23,7 @@ class SwitchWeights : public rmpkit::Adapter {
   std::unique_ptr<rmpkit::Workspace> prepare(const rmpkit::RmpTree& tree) const override {
     bool any = false;
     for (const auto& node : tree.nodes()) any = any || node.initial.mission;
-    if (need_mission_ && !any) throw rmpkit::ParameterError("need_mission", "requires a mission node, and the tree has none");
+    if (need_mission_ && !any) throw rmpkit::ParameterError("need_mission", "the tree has no mission node");
     return nullptr;
   }
   bool update(const rmpkit::AdapterInput& in, Eigen::Ref<Eigen::VectorXd> weights, rmpkit::Workspace*) const override {

@@ -24,6 +24,7 @@ class DampingLeaf : public LeafPolicy {
   /// eta in 1/s (>= 0); weight > 0 (metric scale).
   DampingLeaf(double eta, double metric_scale);
   int dim() const override { return kAnyDimension; }
+  bool usesPosition() const override { return false; }  // damps the velocity only: fine on a floating root
   bool evaluate(const LeafInput& in, LeafOutput& out, Workspace*) const override;
 
  private:

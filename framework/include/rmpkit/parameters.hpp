@@ -114,14 +114,17 @@ class ParamSchema {
 /// the configuration loader reports it at that parameter's place in the YAML file.
 class ParameterError : public Error {
  public:
-  /// parameter: its name (empty if no single parameter is at fault); message: what is wrong; note: a hint or "".
-  ParameterError(std::string parameter, const std::string& message, std::string note = "");
+  /// parameter: its name (empty if no single parameter is at fault); message: a sentence saying what is wrong;
+  /// note: a hint or ""; index: the offending entry of a list parameter, or -1.
+  ParameterError(std::string parameter, const std::string& message, std::string note = "", int index = -1);
   const std::string& parameter() const { return parameter_; }
   const std::string& note() const { return note_; }
+  int index() const { return index_; }
 
  private:
   std::string parameter_;
   std::string note_;
+  int index_;
 };
 
 /// Validated parameter values, every declared parameter present (defaults filled in).
@@ -141,6 +144,8 @@ class Parameters {
   Eigen::VectorXd vector(const std::string& name) const;
   const std::vector<std::string>& list(const std::string& name) const;
   const std::map<std::string, ParamValue>& values() const { return values_; }
+  /// The schema these values were validated against (null for default-constructed parameters).
+  const ParamSchema* schema() const { return schema_; }
 
  private:
   template <typename T>

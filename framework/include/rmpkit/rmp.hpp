@@ -94,8 +94,14 @@ class LeafPolicy {
   virtual ~LeafPolicy() = default;
   /// Dimension of the task space it acts on, or kAnyDimension to take its parent's.
   virtual int dim() const = 0;
+  /// Whether evaluate() reads the coordinates x (not only ẋ); such a leaf needs a vector-space parent.
+  virtual bool usesPosition() const { return true; }
   /// Empty if this leaf can act on that parent space, else the reason.
   virtual std::string checkParent(const ParentSpace& parent) const {
+    if (usesPosition() && parent.position_dim != parent.velocity_dim)
+      return "reads its parent's coordinates, but the parent's coordinates (" + std::to_string(parent.position_dim) +
+             ") and velocity (" + std::to_string(parent.velocity_dim) +
+             ") differ in size (a floating base); hang it below a joint-subset or frame map instead";
     if (dim() == kAnyDimension || dim() == parent.velocity_dim) return {};
     return "acts on a space of dimension " + std::to_string(dim()) + ", but its parent has dimension " +
            std::to_string(parent.velocity_dim);

@@ -1,0 +1,5 @@
+tree:
+  calm:
+    type: rmp/damping
+simulation:
+  duration: 1.0

@@ -1,0 +1,12 @@
+robot:
+  urdf: ../../robots/panda/panda.urdf
+tree:
+  hand:
+    type: map/link_point
+    params: {link: panda_hand_tcp}
+    children:
+      reach:
+        type: rmp/spring_damper
+        params: {goal: [0.45, 0.25, 0.35]}
+simulation:
+  duration: 1.0

@@ -1,0 +1,12 @@
+robot:
+  urdf: ../../robots/panda/panda.urdf
+world:
+  obstacles:
+    name: ball
+    type: sphere
+    radius: 0.05
+tree:
+  calm:
+    type: rmp/damping
+simulation:
+  duration: 1.0

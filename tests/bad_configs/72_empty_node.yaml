@@ -1,0 +1,8 @@
+robot:
+  urdf: ../../robots/panda/panda.urdf
+tree:
+  calm:
+  hold:
+    type: rmp/damping
+simulation:
+  duration: 1.0

@@ -1,0 +1,11 @@
+robot:
+  urdf: ../../robots/panda/panda.urdf
+world:
+  obstacles:
+    - {name: ball, type: sphere, position: [0.5, 0.0, 0.4], radius: 0.05}
+    - {type: sphere, position: [0.5, 0.2, 0.4], radius: 0.05}
+tree:
+  calm:
+    type: rmp/damping
+simulation:
+  duration: 1.0

@@ -1,0 +1,9 @@
+robot:
+  urdf: ../../robots/planar_3link/planar_3link.urdf
+  floating_base: true
+  q0: [0.0, 0.5, -0.5]
+tree:
+  calm:
+    type: rmp/damping
+simulation:
+  duration: 1.0

@@ -1,0 +1,6 @@
+robot:
+  urdf: ../../robots/panda/panda.urdf
+tree:
+  calm:
+    type: rmp/damping
+simulation:

@@ -1,0 +1,7 @@
+- robot:
+    urdf: ../../robots/panda/panda.urdf
+- tree:
+    calm:
+      type: rmp/damping
+- simulation:
+    duration: 1.0

@@ -1,0 +1,4 @@
+robot:
+  urdf: ../../robots/panda/panda.urdf
+simulation:
+  duration: 1.0

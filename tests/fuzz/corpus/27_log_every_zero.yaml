@@ -1,0 +1,9 @@
+robot:
+  urdf: ../../robots/panda/panda.urdf
+tree:
+  calm:
+    type: rmp/damping
+simulation:
+  duration: 1.0
+outputs:
+  log_every: 0

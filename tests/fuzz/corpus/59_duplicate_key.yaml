@@ -1,0 +1,10 @@
+robot:
+  urdf: ../../robots/panda/panda.urdf
+tree:
+  calm:
+    type: rmp/damping
+simulation:
+  duration: 1.0
+  dt: 0.01
+  integrator: explicit_euler
+  dt: 0.002
