@@ -256,3 +256,17 @@ TEST_CASE("parseParameters validates a snippet against a schema", "[config]") {
   REQUIRE_THROWS_WITH(parseParameters("{flag: maybe}", schema, "s.yaml"),
                       "s.yaml:1:8: error: parameter 'flag' has the wrong type; got 'maybe', expected true or false");
 }
+
+TEST_CASE("the annotated example of docs/config.md is a valid configuration", "[config][docs]") {
+  const std::string doc = readFile(std::string(RMPKIT_SOURCE_DIR) + "/docs/config.md");
+  const auto start = doc.find("```yaml\n");
+  REQUIRE(start != std::string::npos);
+  const auto end = doc.find("```", start + 8);
+  const std::string yaml = doc.substr(start + 8, end - start - 8);
+  // Its paths are written as from configs/examples/.
+  const Experiment experiment = loadExperimentFromString(yaml, "docs/config.md", std::string(RMPKIT_SOURCE_DIR) +
+                                                                                      "/configs/examples");
+  CHECK(experiment.tree->nodes().size() == 5);
+  CHECK(experiment.obstacles.size() == 2);
+  CHECK(experiment.mission_nodes.size() == 1);
+}

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# The main job from a fresh clone: installs missing packages, builds, runs the default experiment.
-# Until the surface-inspection experiment lands (issue #6), the default is the hand-built Panda reach
-# example: a closed-loop run whose log and summary go to out/reach_by_hand/.
+# The main job from a fresh clone: installs missing packages, builds the CLI and its plugins, and runs the
+# default experiment with `rmpkit run`, which writes out/<experiment>/log.csv and summary.json.
+# Until the surface-inspection study lands (issue #6), the default experiment is the Panda reach
+# configuration, configs/examples/panda_reach.yaml. Extra arguments go to `rmpkit run` (e.g. --set ...).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install_dependencies.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build build -j "$(nproc)" --target rmpkit rmpkit_reach_by_hand
-build/bin/rmpkit_reach_by_hand --out out/reach_by_hand "$@"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRMPKIT_BUILD_TESTS=ON -DRMPKIT_WARNINGS_AS_ERRORS=ON >/dev/null
+cmake --build build -j "$(nproc)" --target rmpkit rmpkit_plugins
+build/bin/rmpkit run configs/examples/panda_reach.yaml --out out/panda_reach "$@"
+echo "summary:"
+cat out/panda_reach/summary.json

@@ -6,5 +6,4 @@ tree:
 simulation:
   duration: 1.0
 plugins:
-  - ../../build/lib/rmpkit/plugins
   - plugins/librmpkit_my_policy.so
