@@ -13,27 +13,8 @@
 
 namespace {
 
-struct Run {
-  int exit_code;
-  std::string out, err;
-};
-
-Run runCli(const std::string& arguments) {
-  const std::string err_file = "/tmp/rmpkit_cli_err_" + std::to_string(::getpid());
-  const std::string command = std::string(RMPKIT_CLI) + " " + arguments + " 2>" + err_file;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string out;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  const int status = pclose(pipe);
-  std::ifstream file(err_file);
-  std::ostringstream err;
-  err << file.rdbuf();
-  std::remove(err_file.c_str());
-  return Run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
-}
+using Run = rmpkit::test::CliRun;
+using rmpkit::test::runCli;
 
 const std::string kExample = rmpkit::test::sourcePath("configs/examples/panda_reach.yaml");
 

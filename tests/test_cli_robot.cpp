@@ -11,22 +11,8 @@ using namespace rmpkit;
 
 namespace {
 
-struct Run {
-  int exit_code;
-  std::string out;  // stdout and stderr together
-};
-
-Run runCli(const std::string& arguments) {
-  const std::string command = std::string(RMPKIT_CLI) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string out;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  const int status = pclose(pipe);
-  return Run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Run = test::CliRun;
+Run runCli(const std::string& arguments) { return test::runCli(arguments, true); }
 
 /// Reads every number in a text in order (the JSON output's values).
 std::vector<double> numbersIn(const std::string& text) {

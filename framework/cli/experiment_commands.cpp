@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <unistd.h>
 
 #include "cli.hpp"
@@ -65,6 +66,16 @@ void printDiagnostics(const ConfigError& error) {
   std::cerr << n << (n == 1 ? " error" : " errors") << "\n";
 }
 
+/// The one configuration of a describe or run command, or nothing after printing its errors.
+std::optional<Experiment> loadOrReport(const ConfigArguments& parsed) {
+  try {
+    return loadExperiment(parsed.files[0], parsed.load);
+  } catch (const ConfigError& error) {
+    printDiagnostics(error);
+    return std::nullopt;
+  }
+}
+
 std::string numberText(double value) {
   std::ostringstream text;
   text << value;
@@ -93,13 +104,9 @@ int runDescribeCommand(const std::vector<std::string>& args) {
   const std::string usage = "usage: rmpkit describe FILE [--set PATH=VALUE]...\n";
   const ConfigArguments parsed = parseArguments(args, usage, false, false);
   if (parsed.files.size() != 1) throw UsageError("describe takes one configuration file\n" + usage);
-  Experiment experiment;
-  try {
-    experiment = loadExperiment(parsed.files[0], parsed.load);
-  } catch (const ConfigError& error) {
-    printDiagnostics(error);
-    return kExitBadInput;
-  }
+  std::optional<Experiment> loaded = loadOrReport(parsed);
+  if (!loaded) return kExitBadInput;
+  Experiment& experiment = *loaded;
   const RobotModel& robot = *experiment.robot;
   std::cout << "experiment " << experiment.config_file << " (seed " << experiment.seed << ")\n";
   std::cout << "robot '" << robot.name() << "' from " << robot.sourceFile() << ": nq " << robot.nq() << ", nv "
@@ -138,13 +145,9 @@ int runRunCommand(const std::vector<std::string>& args) {
       "usage: rmpkit run FILE [--out DIR] [--set PATH=VALUE]... [--seed N] [--quiet]\n";
   const ConfigArguments parsed = parseArguments(args, usage, true, true);
   if (parsed.files.size() != 1) throw UsageError("run takes one configuration file\n" + usage);
-  Experiment experiment;
-  try {
-    experiment = loadExperiment(parsed.files[0], parsed.load);
-  } catch (const ConfigError& error) {
-    printDiagnostics(error);
-    return kExitBadInput;
-  }
+  std::optional<Experiment> loaded = loadOrReport(parsed);
+  if (!loaded) return kExitBadInput;
+  Experiment& experiment = *loaded;
   RunOptions options;
   options.out_dir = parsed.out_dir.empty()
                         ? "out/" + std::filesystem::path(parsed.files[0]).stem().string()

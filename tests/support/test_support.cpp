@@ -1,6 +1,11 @@
 #include "support/test_support.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 
@@ -77,6 +82,28 @@ Eigen::VectorXd randomVelocity(const RobotModel& model, std::mt19937& rng, doubl
   Eigen::VectorXd v(model.nv());
   for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = unit(rng);
   return v;
+}
+
+CliRun runCli(const std::string& arguments, bool merge_stderr) {
+  const std::string err_file = "/tmp/rmpkit_cli_err_" + std::to_string(::getpid());
+  const std::string command =
+      std::string(RMPKIT_CLI) + " " + arguments + (merge_stderr ? " 2>&1" : " 2>" + err_file);
+  CliRun run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return run;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) run.out.append(buffer, n);
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (!merge_stderr) {
+    std::ifstream file(err_file);
+    std::ostringstream err;
+    err << file.rdbuf();
+    run.err = err.str();
+    std::remove(err_file.c_str());
+  }
+  return run;
 }
 
 bool relativelyClose(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double tolerance, double floor) {

@@ -25,6 +25,15 @@ Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng);
 /// Velocity with entries uniform in [-scale, scale].
 Eigen::VectorXd randomVelocity(const RobotModel& model, std::mt19937& rng, double scale = 1.0);
 
+/// What a run of the rmpkit CLI printed and returned.
+struct CliRun {
+  int exit_code = -1;  ///< -1 if it did not exit normally
+  std::string out;     ///< stdout
+  std::string err;     ///< stderr (or, with merge_stderr, empty: it went to out)
+};
+/// Runs the built rmpkit CLI with a shell-quoted argument string.
+CliRun runCli(const std::string& arguments, bool merge_stderr = false);
+
 /// ‖a − b‖ <= tolerance · max(‖b‖, floor) (Frobenius norms): a relative comparison that survives b = 0.
 bool relativelyClose(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double tolerance, double floor = 1.0);
 
