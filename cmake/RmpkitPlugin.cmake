@@ -1,7 +1,7 @@
 # rmpkit_add_plugin(NAME SOURCES src... [TESTS test.cpp...] [LINK_LIBRARIES lib...])
 #
 # Builds the plugin library rmpkit_<NAME>.so into the plugin folder next to librmpkit (build tree:
-# build/lib/rmpkit/plugins; install: <prefix>/lib/rmpkit/plugins), where rmpkit finds it without any
+# build/lib/rmpkit/plugins; install: <prefix>/<libdir>/rmpkit/plugins), where rmpkit finds it without any
 # environment variable. TESTS become a Catch2 test binary registered with CTest.
 function(rmpkit_add_plugin NAME)
   cmake_parse_arguments(PLUGIN "" "" "SOURCES;TESTS;LINK_LIBRARIES" ${ARGN})
@@ -21,8 +21,11 @@ function(rmpkit_add_plugin NAME)
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
   set_property(GLOBAL APPEND PROPERTY RMPKIT_PLUGIN_TARGETS ${target})
-  if(COMMAND rmpkit_install_plugin)
-    rmpkit_install_plugin(${target})
+  if(NOT RMPKIT_PLUGIN_NO_INSTALL)
+    # Installed next to librmpkit: <prefix>/lib/rmpkit/plugins, which finds librmpkit two levels up.
+    set_target_properties(${target} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
+    include(GNUInstallDirs)
+    install(TARGETS ${target} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/rmpkit/plugins)
   endif()
   if(PLUGIN_TESTS AND RMPKIT_BUILD_TESTS)
     add_executable(test_${NAME} ${PLUGIN_TESTS})

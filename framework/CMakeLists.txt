@@ -34,3 +34,11 @@ target_compile_definitions(rmpkit PRIVATE RMPKIT_VERSION="${PROJECT_VERSION}")
 add_executable(rmpkit_reach_by_hand examples/reach_by_hand.cpp)
 target_link_libraries(rmpkit_reach_by_hand PRIVATE rmpkit_core)
 target_compile_definitions(rmpkit_reach_by_hand PRIVATE RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Installation: <prefix>/bin/rmpkit, <prefix>/lib/librmpkit.so, <prefix>/include/rmpkit/, and the plugins in
+# <prefix>/lib/rmpkit/plugins, where an installed rmpkit finds them as the build tree's does.
+include(GNUInstallDirs)
+set_target_properties(rmpkit PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS rmpkit_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS rmpkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/rmpkit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

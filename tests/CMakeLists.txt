@@ -44,3 +44,8 @@ add_subdirectory(plugins)
 add_dependencies(rmpkit_tests rmpkit_plugin_test_kinds rmpkit_plugin_abi_mismatch rmpkit_plugin_duplicate_id
   rmpkit_plugin_missing_manifest rmpkit_plugin_not_a_plugin)
 catch_discover_tests(rmpkit_tests TEST_PREFIX "core: ")
+
+# After `cmake --install`, the installed CLI finds the installed plugins with no environment variable.
+add_test(NAME "install: the installed rmpkit finds its plugins"
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${PROJECT_BINARY_DIR}/install-test
+          -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)

@@ -1,5 +1,6 @@
 # Plugins built only for the loader and configuration tests; kept out of the default plugin folder.
 set(RMPKIT_PLUGIN_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/rmpkit/test_plugins)
+set(RMPKIT_PLUGIN_NO_INSTALL ON)
 rmpkit_add_plugin(test_kinds SOURCES test_kinds.cpp)
 rmpkit_add_plugin(abi_mismatch SOURCES abi_mismatch.cpp)
 target_compile_definitions(rmpkit_plugin_abi_mismatch PRIVATE RMPKIT_PLUGIN_ABI_VERSION_VALUE=999)
