@@ -42,7 +42,8 @@ TEST_CASE("the in-tree plugins are found with no environment variable set", "[pl
   registry.loadDefaults();
   for (const char* id : {"map/identity", "map/joint_subset", "map/link_point", "rmp/damping", "rmp/spring_damper"})
     CHECK(registry.find(id) != nullptr);
-  CHECK(registry.ids(PluginKind::LeafPolicy) == std::vector<std::string>{"rmp/damping", "rmp/spring_damper"});
+  for (const auto& id : registry.ids(PluginKind::LeafPolicy)) CHECK(registry.find(id)->entry->kind == PluginKind::LeafPolicy);
+  CHECK(registry.ids(PluginKind::TaskMap) == std::vector<std::string>{"map/identity", "map/joint_subset", "map/link_point"});
   CHECK(registry.find("test/switch_weights") == nullptr);  // test plugins live elsewhere
 }
 

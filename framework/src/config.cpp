@@ -429,8 +429,7 @@ class TreeBuilder {
         std::vector<std::string> notes;
         const auto near = nearestNames(id, candidates);
         if (!near.empty()) notes.push_back("did you mean " + quotedList(near) + "?");
-        notes.push_back("'rmpkit plugins' lists the " + std::to_string(candidates.size()) +
-                        " leaf policies and task maps found");
+        notes.push_back("'rmpkit plugins' lists the leaf policies and task maps found");
         loader_.error(type_node, yaml_path + ".type", path, "", "unknown plugin id '" + id + "'", notes);
         ok = false;
       } else if (plugin->entry->kind != PluginKind::LeafPolicy && plugin->entry->kind != PluginKind::TaskMap) {

@@ -1,0 +1,3 @@
+rmpkit_add_plugin(joint_limits
+  SOURCES joint_limits.cpp
+  TESTS test_joint_limits.cpp)

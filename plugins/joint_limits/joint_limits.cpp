@@ -1,0 +1,123 @@
+// rmp/joint_limits: RMPflow's joint-limit policy on every bounded joint, hanging directly below the root.
+//
+//   limits:
+//     type: rmp/joint_limits
+//     params: {metric: 0.1, sigma: 0.3, nu_d: 1.0}
+//
+// Per joint with limits [l, u]: s = (q − l)/(u − l), d = 4 s (1 − s),
+// α_l = 1 − exp(−min(q̇, 0)² / 2σ²), α_u = 1 − exp(−max(q̇, 0)² / 2σ²),
+// b = s (α_u d + 1 − α_u) + (1 − s)(α_l d + 1 − α_l), a = b⁻²,
+// M = λ a + ½ λ q̇ ∂a/∂q̇,  f = λ a (ν_p (q₀ − q) − ν_d q̇) − ½ λ (∂a/∂q) q̇².
+// The metric grows without bound only while moving towards a limit. s is clamped to [margin, 1 − margin]
+// so that a joint pushed past its limit still gets the largest metric rather than a meaningless one.
+#include "joint_limits.hpp"
+
+#include <cmath>
+
+#include <rmpkit/kinematics.hpp>
+
+namespace rmpkit::plugins {
+
+JointLimitTerms jointLimitTerms(double q, double qd, double lower, double upper, double sigma, double margin) {
+  const double range = upper - lower;
+  double s = (q - lower) / range;
+  double ds_dq = 1.0 / range;
+  if (s < margin || s > 1.0 - margin) {  // outside: hold the edge value, no position gradient
+    s = s < margin ? margin : 1.0 - margin;
+    ds_dq = 0.0;
+  }
+  const double d = 4.0 * s * (1.0 - s);
+  const double dd_ds = 4.0 * (1.0 - 2.0 * s);
+  const double gauss = std::exp(-qd * qd / (2.0 * sigma * sigma));
+  const double alpha_l = qd < 0.0 ? 1.0 - gauss : 0.0;
+  const double alpha_u = qd > 0.0 ? 1.0 - gauss : 0.0;
+  const double dalpha_l = qd < 0.0 ? gauss * qd / (sigma * sigma) : 0.0;  // d α_l / d q̇
+  const double dalpha_u = qd > 0.0 ? gauss * qd / (sigma * sigma) : 0.0;  // d α_u / d q̇
+  const double upper_part = alpha_u * d + 1.0 - alpha_u;
+  const double lower_part = alpha_l * d + 1.0 - alpha_l;
+  const double b = s * upper_part + (1.0 - s) * lower_part;
+  const double db_ds = upper_part - lower_part + (s * alpha_u + (1.0 - s) * alpha_l) * dd_ds;
+  const double db_dqd = s * (d - 1.0) * dalpha_u + (1.0 - s) * (d - 1.0) * dalpha_l;
+  JointLimitTerms terms;
+  terms.a = 1.0 / (b * b);
+  terms.da_dq = -2.0 / (b * b * b) * db_ds * ds_dq;
+  terms.da_dqd = -2.0 / (b * b * b) * db_dqd;
+  return terms;
+}
+
+ParamSchema JointLimits::schema() {
+  ParamSchema s;
+  s.list("joints", "bounded joints to guard; empty: every revolute and prismatic joint").defaultsTo(std::vector<std::string>{});
+  s.number("metric", "metric scale λ", "").defaultsTo(0.1).min(0, true);
+  s.number("sigma", "speed scale σ of the velocity gates α_l, α_u", "rad/s or m/s").defaultsTo(0.3).min(0, true);
+  s.number("nu_p", "gain ν_p of the pull towards the rest position", "1/s^2").defaultsTo(0.0).min(0);
+  s.number("nu_d", "damping ν_d", "1/s").defaultsTo(1.0).min(0);
+  s.vector("rest", -1, "rest position q₀ per guarded joint; empty: the middle of each range", "rad or m")
+      .defaultsTo(std::vector<double>{});
+  s.number("margin", "s is clamped to [margin, 1 - margin]", "").defaultsTo(1e-3).min(0, true).max(0.1);
+  return s;
+}
+
+JointLimits::JointLimits(const PluginContext& context)
+    : lambda_(context.params.number("metric")),
+      sigma_(context.params.number("sigma")),
+      nu_p_(context.params.number("nu_p")),
+      nu_d_(context.params.number("nu_d")),
+      margin_(context.params.number("margin")) {
+  if (!context.robot) throw ParameterError("", "needs a robot, and this tree has none");
+  const RobotModel& robot = *context.robot;
+  nv_ = robot.nv();
+  std::vector<std::string> names = context.params.list("joints");
+  const bool all = names.empty();
+  if (all)
+    for (const auto& joint : robot.joints())
+      if (joint.type == JointType::Revolute || joint.type == JointType::Prismatic) names.push_back(joint.name);
+  if (names.empty()) throw ParameterError("joints", "robot '" + robot.name() + "' has no bounded joint to guard");
+  std::vector<std::string> known;
+  for (const auto& joint : robot.joints()) known.push_back(joint.name);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const auto index = robot.findJoint(names[k]);
+    if (!index) {
+      const std::string note = suggestionNote(names[k], known, "its joints");
+      throw ParameterError("joints", "robot '" + robot.name() + "' has no joint '" + names[k] + "'",
+                           note.substr(note.find("note: ") + 6), static_cast<int>(k));
+    }
+    const Joint& joint = robot.joints()[*index];
+    if (joint.type != JointType::Revolute && joint.type != JointType::Prismatic)
+      throw ParameterError("joints", "joint '" + names[k] + "' is " + jointTypeName(joint.type) +
+                                         " and has no position limits; expected revolute or prismatic joints",
+                           "", static_cast<int>(k));
+    guarded_.push_back(Guarded{joint.q_index, joint.v_index, joint.limits.lower, joint.limits.upper,
+                               0.5 * (joint.limits.lower + joint.limits.upper)});
+  }
+  const Eigen::VectorXd rest = context.params.vector("rest");
+  if (rest.size() != 0) {
+    if (rest.size() != static_cast<Eigen::Index>(guarded_.size()))
+      throw ParameterError("rest", "got " + std::to_string(rest.size()) + " values, expected " +
+                                       std::to_string(guarded_.size()) + " (one per guarded joint)");
+    for (std::size_t k = 0; k < guarded_.size(); ++k) guarded_[k].rest = rest[static_cast<Eigen::Index>(k)];
+  }
+}
+
+std::string JointLimits::checkParent(const ParentSpace& parent) const {
+  if (!parent.is_root || parent.robot == nullptr || parent.robot->nv() != nv_)
+    return "reads joint coordinates by their index in the configuration, so it must hang directly below the root "
+           "of the tree's robot";
+  return {};
+}
+
+bool JointLimits::evaluate(const LeafInput& in, LeafOutput& out, Workspace*) const {
+  for (const Guarded& g : guarded_) {
+    const double q = in.x[g.q_index], qd = in.xd[g.v_index];
+    const JointLimitTerms t = jointLimitTerms(q, qd, g.lower, g.upper, sigma_, margin_);
+    const double G = lambda_ * t.a;
+    out.M(g.v_index, g.v_index) = G + 0.5 * lambda_ * qd * t.da_dqd;
+    out.f[g.v_index] = G * (nu_p_ * (g.rest - q) - nu_d_ * qd) - 0.5 * lambda_ * t.da_dq * qd * qd;
+  }
+  return true;
+}
+
+}  // namespace rmpkit::plugins
+
+RMPKIT_PLUGIN_LIBRARY(rmpkit::leafPlugin<rmpkit::plugins::JointLimits>(
+    "rmp/joint_limits", "RMPflow joint-limit policy on every bounded joint (below the root)"))
