@@ -49,3 +49,9 @@ catch_discover_tests(rmpkit_tests TEST_PREFIX "core: ")
 add_test(NAME "install: the installed rmpkit finds its plugins"
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${PROJECT_BINARY_DIR}/install-test
           -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+
+# The conformance battery runs over every registered leaf policy and task map.
+add_executable(rmpkit_conformance conformance/test_conformance.cpp)
+target_link_libraries(rmpkit_conformance PRIVATE rmpkit_test_main rmpkit_test_support yaml-cpp)
+add_dependencies(rmpkit_conformance rmpkit_plugins)
+catch_discover_tests(rmpkit_conformance TEST_PREFIX "conformance: ")

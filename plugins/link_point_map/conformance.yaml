@@ -1,0 +1,4 @@
+# Where the conformance battery (tests/conformance) instantiates this plugin: parents and parameters.
+- {id: map/link_point, parent: robot:panda/panda.urdf, params: {link: panda_hand_tcp, offset: [0.01, 0.02, 0.03]}}
+- {id: map/link_point, parent: robot:free_flyer/inspection_drone.urdf, params: {link: tool_tip}}
+- {id: map/link_point, parent: robot:planar_3link/planar_3link.urdf, params: {link: link2}}
