@@ -1,4 +1,5 @@
 // rmp/position_target: a soft-normalised attractor to a goal position, on a 3-D position space.
+// rmp/orientation_target: the same on the rotation error of map/frame_orientation (goal 0: the map's goal).
 //
 //   reach:
 //     type: rmp/position_target
@@ -13,11 +14,17 @@
 
 namespace {
 
-class PositionTarget : public rmpkit::LeafPolicy {
+/// Rotation == true: the same attractor on a rotation error (below map/frame_orientation), goal 0 by default.
+template <bool Rotation>
+class SoftTarget : public rmpkit::LeafPolicy {
  public:
   static rmpkit::ParamSchema schema() {
     rmpkit::ParamSchema s;
-    s.vector("goal", 3, "goal position in the parent space (world frame below map/link_point)", "m").required();
+    if (Rotation)
+      s.vector("goal", 3, "goal rotation error (0: the map's goal orientation)", "rad")
+          .defaultsTo(std::vector<double>{0, 0, 0});
+    else
+      s.vector("goal", 3, "goal position in the parent space (world frame below map/link_point)", "m").required();
     s.number("k_p", "gain on the soft-normalised direction", "m/s^2").defaultsTo(20.0).min(0, true);
     s.number("k_d", "damping", "1/s").defaultsTo(10.0).min(0);
     s.number("c", "soft-normalisation length: s(δ) is a unit vector far away and about δ/c near the goal", "m")
@@ -31,7 +38,7 @@ class PositionTarget : public rmpkit::LeafPolicy {
     return s;
   }
 
-  explicit PositionTarget(const rmpkit::PluginContext& context)
+  explicit SoftTarget(const rmpkit::PluginContext& context)
       : goal_(context.params.vector("goal")),
         k_p_(context.params.number("k_p")),
         k_d_(context.params.number("k_d")),
@@ -75,5 +82,8 @@ class PositionTarget : public rmpkit::LeafPolicy {
 
 }  // namespace
 
-RMPKIT_PLUGIN_LIBRARY(rmpkit::leafPlugin<PositionTarget>(
-    "rmp/position_target", "soft-normalised position attractor, constant or directional metric (3-D, m)"))
+RMPKIT_PLUGIN_LIBRARY(
+    rmpkit::leafPlugin<SoftTarget<false>>("rmp/position_target",
+                                          "soft-normalised position attractor, constant or directional metric (3-D, m)"),
+    rmpkit::leafPlugin<SoftTarget<true>>("rmp/orientation_target",
+                                         "soft-normalised attractor on a rotation error e (3-D, rad), a = -k_p s(e) - k_d ed"))

@@ -1,0 +1,3 @@
+rmpkit_add_plugin(frame_orientation_map
+  SOURCES frame_orientation_map.cpp
+  TESTS test_frame_orientation_map.cpp)
