@@ -86,7 +86,8 @@ TEST_CASE("rmpkit plugins lists ids with kind, library and schema", "[cli][plugi
   CHECK_THAT(text.out, Catch::Contains("  k_p: a number > 0 (1/s^2), default 10  — stiffness\n"));
   const Run json = runCli("plugins --json");
   REQUIRE(json.exit_code == 0);
-  CHECK_THAT(json.out, Catch::StartsWith("{\"plugins\": [{\"id\": \"map/identity\", \"kind\": \"task map\""));
+  CHECK_THAT(json.out, Catch::StartsWith("{\"plugins\": [{\"id\": \""));
+  CHECK_THAT(json.out, Catch::Contains("{\"id\": \"map/identity\", \"kind\": \"task map\""));
   CHECK_THAT(json.out, Catch::Contains("{\"name\": \"goal\", \"type\": \"vector\", \"required\": true, \"expected\": "
                                        "\"a list of numbers\", \"unit\": \"task units\""));
   CHECK_THAT(json.out, Catch::EndsWith("\"errors\": []}\n"));

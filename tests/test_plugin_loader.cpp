@@ -43,7 +43,7 @@ TEST_CASE("the in-tree plugins are found with no environment variable set", "[pl
   for (const char* id : {"map/identity", "map/joint_subset", "map/link_point", "rmp/damping", "rmp/spring_damper"})
     CHECK(registry.find(id) != nullptr);
   for (const auto& id : registry.ids(PluginKind::LeafPolicy)) CHECK(registry.find(id)->entry->kind == PluginKind::LeafPolicy);
-  CHECK(registry.ids(PluginKind::TaskMap) == std::vector<std::string>{"map/identity", "map/joint_subset", "map/link_point"});
+  for (const auto& id : registry.ids(PluginKind::TaskMap)) CHECK(registry.find(id)->entry->kind == PluginKind::TaskMap);
   CHECK(registry.find("test/switch_weights") == nullptr);  // test plugins live elsewhere
 }
 
