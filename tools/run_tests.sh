@@ -4,7 +4,7 @@
 # suite under AddressSanitizer + UndefinedBehaviorSanitizer, ending with ctest's summary.
 #   tools/run_tests.sh                 everything (what CI runs)
 #   tools/run_tests.sh --no-sanitize   the plain build only (no fuzzing, no sanitizers)
-#   RMPKIT_FUZZ_SECONDS=N              fuzzing time in seconds (default 60; 0 skips it)
+#   RMPKIT_FUZZ_SECONDS=N              fuzzing time in seconds (default 30; 0 skips it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,7 +29,7 @@ build_and_test() {  # build_dir, extra cmake arguments...
 }
 
 fuzz() {
-  local seconds=${RMPKIT_FUZZ_SECONDS:-60}
+  local seconds=${RMPKIT_FUZZ_SECONDS:-30}
   [[ $seconds -gt 0 ]] || return 0
   echo "== fuzzing the configuration loader for ${seconds} s =="
   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -7,11 +7,15 @@
 // Per joint with limits [l, u]: s = (q − l)/(u − l), d = 4 s (1 − s),
 // α_l = 1 − exp(−min(q̇, 0)² / 2σ²), α_u = 1 − exp(−max(q̇, 0)² / 2σ²),
 // b = s (α_u d + 1 − α_u) + (1 − s)(α_l d + 1 − α_l), a = b⁻²,
-// M = λ a + ½ λ q̇ ∂a/∂q̇,  f = λ a (ν_p (q₀ − q) − ν_d q̇) − ½ λ (∂a/∂q) q̇².
-// The metric grows without bound only while moving towards a limit. s is clamped to [margin, 1 − margin]
-// so that a joint pushed past its limit still gets the largest metric rather than a meaningless one.
+// M = λ a + ½ λ q̇ ∂a/∂q̇,  f = λ a (ν_p (q₀ − q) − ν_d q̇ + κ (1/d_l − 1/d_u)) − ½ λ (∂a/∂q) q̇².
+// The metric grows without bound only while moving towards a limit. That velocity gate alone lets a joint
+// creep through a limit under a steady pull (at q̇ → 0 the barrier vanishes), so [choice] a barrier
+// acceleration κ (1/d_l − 1/d_u), with d_l = q − l and d_u = u − q, pushes away from both limits and grows
+// without bound at them; κ = 0 gives RMPflow's form exactly. s (and d_l, d_u) are clamped to a margin of
+// the range, so that a joint pushed past its limit still gets the largest metric and push.
 #include "joint_limits.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <rmpkit/kinematics.hpp>
@@ -54,6 +58,8 @@ ParamSchema JointLimits::schema() {
   s.number("nu_d", "damping ν_d", "1/s").defaultsTo(1.0).min(0);
   s.vector("rest", -1, "rest position q₀ per guarded joint; empty: the middle of each range", "rad or m")
       .defaultsTo(std::vector<double>{});
+  s.number("barrier", "gain κ of the barrier acceleration κ (1/d_l - 1/d_u); 0: RMPflow's form alone",
+           "rad^2/s^2 or m^2/s^2").defaultsTo(0.0).min(0);
   s.number("margin", "s is clamped to [margin, 1 - margin]", "").defaultsTo(1e-3).min(0, true).max(0.1);
   return s;
 }
@@ -63,6 +69,7 @@ JointLimits::JointLimits(const PluginContext& context)
       sigma_(context.params.number("sigma")),
       nu_p_(context.params.number("nu_p")),
       nu_d_(context.params.number("nu_d")),
+      barrier_(context.params.number("barrier")),
       margin_(context.params.number("margin")) {
   if (!context.robot) throw ParameterError("", "needs a robot, and this tree has none");
   const RobotModel& robot = *context.robot;
@@ -111,8 +118,11 @@ bool JointLimits::evaluate(const LeafInput& in, LeafOutput& out, Workspace*) con
     const double q = in.x[g.q_index], qd = in.xd[g.v_index];
     const JointLimitTerms t = jointLimitTerms(q, qd, g.lower, g.upper, sigma_, margin_);
     const double G = lambda_ * t.a;
+    const double floor = margin_ * (g.upper - g.lower);
+    const double d_lower = std::max(q - g.lower, floor), d_upper = std::max(g.upper - q, floor);
+    const double push = barrier_ * (1.0 / d_lower - 1.0 / d_upper);
     out.M(g.v_index, g.v_index) = G + 0.5 * lambda_ * qd * t.da_dqd;
-    out.f[g.v_index] = G * (nu_p_ * (g.rest - q) - nu_d_ * qd) - 0.5 * lambda_ * t.da_dq * qd * qd;
+    out.f[g.v_index] = G * (nu_p_ * (g.rest - q) - nu_d_ * qd + push) - 0.5 * lambda_ * t.da_dq * qd * qd;
   }
   return true;
 }

@@ -32,7 +32,7 @@ class JointLimits : public LeafPolicy {
     double lower, upper, rest;
   };
   std::vector<Guarded> guarded_;
-  double lambda_, sigma_, nu_p_, nu_d_, margin_;
+  double lambda_, sigma_, nu_p_, nu_d_, barrier_, margin_;
   int nv_ = 0;
 };
 

@@ -67,8 +67,8 @@ TEST_CASE("rmp/joint_limits follows the method's formulas, derivatives checked b
   // The free flyer has no bounded joint; use the robot with every joint type and a floating joint mid-chain.
   const auto robot = std::make_shared<const RobotModel>(
       RobotModel::fromUrdfString(test::allJointTypesUrdf(), "all.urdf"));
-  const double lambda = 0.2, sigma = 0.4, nu_p = 0.7, nu_d = 1.3;
-  const auto leaf = limitsFor(robot, "{metric: 0.2, sigma: 0.4, nu_p: 0.7, nu_d: 1.3}");
+  const double lambda = 0.2, sigma = 0.4, nu_p = 0.7, nu_d = 1.3, kappa = 0.3;
+  const auto leaf = limitsFor(robot, "{metric: 0.2, sigma: 0.4, nu_p: 0.7, nu_d: 1.3, barrier: 0.3}");
   std::mt19937 rng(71);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int trial = 0; trial < 50; ++trial) {
@@ -90,7 +90,8 @@ TEST_CASE("rmp/joint_limits follows the method's formulas, derivatives checked b
       const double da_dq = (barrier(qi + h, qdi, l, u, sigma) - barrier(qi - h, qdi, l, u, sigma)) / (2 * h);
       const double da_dqd = (barrier(qi, qdi + h, l, u, sigma) - barrier(qi, qdi - h, l, u, sigma)) / (2 * h);
       const double M = lambda * a + 0.5 * lambda * qdi * da_dqd;
-      const double f = lambda * a * (nu_p * (0.5 * (l + u) - qi) - nu_d * qdi) - 0.5 * lambda * da_dq * qdi * qdi;
+      const double push = kappa * (1 / (qi - l) - 1 / (u - qi));
+      const double f = lambda * a * (nu_p * (0.5 * (l + u) - qi) - nu_d * qdi + push) - 0.5 * lambda * da_dq * qdi * qdi;
       INFO("joint " << joint.name << " q " << qi << " qd " << qdi);
       CHECK(rmp.M(i, i) == Approx(M).epsilon(1e-6));
       CHECK(rmp.f[i] == Approx(f).epsilon(1e-6).margin(1e-9));
@@ -125,25 +126,28 @@ TEST_CASE("the joint-limit metric grows towards a limit only while moving toward
   CHECK(metricAt(0.005, -0.5) > 5 * metricAt(0.005, 0.5));  // and the same at the lower limit
 }
 
-// A regulariser-strength posture (metric 0.1) pulling out of the limits. Against a much stronger static pull
-// (posture metric 1 here) the method's velocity-gated barrier lets the joint creep through: see the README.
+// A posture pulling joints 2 and 4 out of their limits, weak (metric 0.1) and strong (metric 1). The velocity-gated
+// RMPflow form alone (barrier: 0, the default) lets the strong pull creep through; a barrier term holds both.
 TEST_CASE("with rmp/joint_limits the Panda stays inside its limits when a posture pulls it out", "[joint_limits]") {
   const std::string panda = test::sourcePath("robots/panda/panda.urdf");
-  // The posture goal puts joint 4 at +0.5 rad, above its upper limit -0.0698, and joint 2 beyond 1.7628.
-  auto config = [&](bool with_limits) {
+  auto config = [&](const std::string& posture_metric, const std::string& limits) {
     return "robot:\n  urdf: " + panda + "\n  q0: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]\n"
            "tree:\n"
            "  joints:\n"
            "    type: map/joint_subset\n"
            "    children:\n"
            "      posture: {type: rmp/spring_damper, params: {goal: [0, 2.5, 0, 0.5, 0, 1.571, 0.785], k_p: 20, "
-           "k_d: 9, metric: 0.1}}\n" +
-           std::string(with_limits ? "  limits: {type: rmp/joint_limits, params: {metric: 1.0, sigma: 0.3, nu_p: 1.0}}\n" : "") +
+           "k_d: 9, metric: " + posture_metric + "}}\n" +
+           (limits.empty() ? "" : "  limits: {type: rmp/joint_limits, params: " + limits + "}\n") +
            "simulation: {duration: 4.0, dt: 0.001}\n";
   };
-  const RunResult guarded = runExperiment(loadExperimentFromString(config(true), "limits.yaml", ""), RunOptions{});
-  CHECK(guarded.ok);
-  CHECK(guarded.joint_limit_violations == 0);
-  const RunResult free = runExperiment(loadExperimentFromString(config(false), "free.yaml", ""), RunOptions{});
-  CHECK(free.joint_limit_violations > 0);  // the same pull without the policy leaves the limits
+  auto violations = [&](const std::string& posture_metric, const std::string& limits) {
+    const RunResult result = runExperiment(loadExperimentFromString(config(posture_metric, limits), "l.yaml", ""), RunOptions{});
+    REQUIRE(result.ok);
+    return result.joint_limit_violations;
+  };
+  CHECK(violations("0.1", "") > 0);  // without the policy the pull leaves the limits
+  CHECK(violations("0.1", "{metric: 1.0, nu_p: 1.0}") == 0);
+  CHECK(violations("1.0", "{metric: 1.0, nu_p: 1.0}") > 0);  // RMPflow's form alone (the default) creeps through
+  CHECK(violations("1.0", "{metric: 1.0, nu_p: 1.0, barrier: 0.2}") == 0);
 }
