@@ -708,18 +708,16 @@ Experiment build(const std::string& yaml, const std::string& source, const std::
   const ParamSchema robot_schema = robotSchema();
   const YAML::Node robot_node = child(root, "robot");
   Parameters robot_params;
-  bool robot_ok = robot_node.IsDefined();
   const std::size_t robot_diagnostics = loader.diagnostics.size();
+  bool robot_valid = true;  // per key, below: q0 and qd0 problems do not stop the robot from loading
   if (robot_node.IsDefined())
     robot_params = loader.validate(robot_node, keyOf(root, "robot"), robot_schema, "robot", "/robot", "", "key", "keys",
-                                   &robot_ok);
-  // q0 and qd0 problems do not stop the robot from loading; the other keys do.
+                                   &robot_valid);
   const bool loadable = robot_node.IsDefined() && robot_params.has("urdf") && robot_params.has("floating_base") &&
                         robot_params.has("base_position") && robot_params.has("base_rpy");
   if (!loadable && loader.diagnostics.size() > robot_diagnostics)
     loader.diagnostics.back().notes.push_back(
         "the tree's checks that need the robot (frames, joints, dimensions) are skipped until it loads");
-  (void)robot_ok;
   if (loadable) {
     RobotLoadOptions load;
     load.floating_base = robot_params.boolean("floating_base");
