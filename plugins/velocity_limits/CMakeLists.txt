@@ -1,0 +1,3 @@
+rmpkit_add_plugin(velocity_limits
+  SOURCES velocity_limits.cpp
+  TESTS test_velocity_limits.cpp)
