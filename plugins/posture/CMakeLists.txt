@@ -1,0 +1,3 @@
+rmpkit_add_plugin(posture
+  SOURCES posture.cpp
+  TESTS test_posture.cpp)

@@ -1,0 +1,91 @@
+// rmp/posture: a c-space target on the robot's 1-DoF joints, below the root (fixed and floating bases):
+// a = k_p (q₀ − q) − k_d q̇ per guarded joint, M = m on those joints. A weak regulariser for redundant robots.
+//
+//   posture:
+//     type: rmp/posture
+//     params: {goal: [0, -0.785, 0, -2.356, 0, 1.571, 0.785], k_p: 2, k_d: 3, metric: 0.005}
+#include <cmath>
+
+#include <rmpkit/plugin.hpp>
+
+namespace {
+
+class Posture : public rmpkit::LeafPolicy {
+ public:
+  static rmpkit::ParamSchema schema() {
+    rmpkit::ParamSchema s;
+    s.list("joints", "1-DoF joints it acts on; empty: all of them").defaultsTo(std::vector<std::string>{});
+    s.vector("goal", -1, "q₀ per joint; empty: the middle of each bounded range, 0 for unbounded joints", "rad or m")
+        .defaultsTo(std::vector<double>{});
+    s.number("k_p", "stiffness", "1/s^2").defaultsTo(2.0).min(0, true);
+    s.number("k_d", "damping", "1/s").defaultsTo(3.0).min(0);
+    s.number("metric", "metric m on each joint", "").defaultsTo(0.01).min(0, true);
+    return s;
+  }
+
+  explicit Posture(const rmpkit::PluginContext& context)
+      : k_p_(context.params.number("k_p")), k_d_(context.params.number("k_d")), m_(context.params.number("metric")) {
+    if (!context.robot) throw rmpkit::ParameterError("", "needs a robot, and this tree has none");
+    const rmpkit::RobotModel& robot = *context.robot;
+    nv_ = robot.nv();
+    std::vector<std::string> names = context.params.list("joints");
+    if (names.empty())
+      for (const auto& joint : robot.joints())
+        if (joint.nv == 1) names.push_back(joint.name);
+    if (names.empty()) throw rmpkit::ParameterError("joints", "robot '" + robot.name() + "' has no 1-DoF joint");
+    std::vector<std::string> known;
+    for (const auto& joint : robot.joints()) known.push_back(joint.name);
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const auto index = robot.findJoint(names[k]);
+      if (!index) {
+        const std::string note = rmpkit::suggestionNote(names[k], known, "its joints");
+        throw rmpkit::ParameterError("joints", "robot '" + robot.name() + "' has no joint '" + names[k] + "'",
+                                     note.substr(note.find("note: ") + 6), static_cast<int>(k));
+      }
+      const rmpkit::Joint& joint = robot.joints()[*index];
+      if (joint.nv != 1)
+        throw rmpkit::ParameterError("joints", "joint '" + names[k] + "' is " + rmpkit::jointTypeName(joint.type) +
+                                                   "; expected revolute, continuous or prismatic joints",
+                                     "", static_cast<int>(k));
+      const bool bounded = std::isfinite(joint.limits.lower) && std::isfinite(joint.limits.upper);
+      joints_.push_back(Target{joint.q_index, joint.v_index,
+                               bounded ? 0.5 * (joint.limits.lower + joint.limits.upper) : 0.0});
+    }
+    const Eigen::VectorXd goal = context.params.vector("goal");
+    if (goal.size() != 0) {
+      if (goal.size() != static_cast<Eigen::Index>(joints_.size()))
+        throw rmpkit::ParameterError("goal", "got " + std::to_string(goal.size()) + " values, expected " +
+                                                 std::to_string(joints_.size()) + " (one per joint)");
+      for (std::size_t k = 0; k < joints_.size(); ++k) joints_[k].goal = goal[static_cast<Eigen::Index>(k)];
+    }
+  }
+
+  int dim() const override { return nv_; }
+  std::string checkParent(const rmpkit::ParentSpace& parent) const override {
+    if (!parent.is_root || parent.robot == nullptr || parent.robot->nv() != nv_)
+      return "reads joint coordinates by their index, so it must hang directly below the root of the tree's robot";
+    return {};
+  }
+
+  bool evaluate(const rmpkit::LeafInput& in, rmpkit::LeafOutput& out, rmpkit::Workspace*) const override {
+    for (const Target& t : joints_) {
+      out.M(t.v_index, t.v_index) = m_;
+      out.f[t.v_index] = m_ * (k_p_ * (t.goal - in.x[t.q_index]) - k_d_ * in.xd[t.v_index]);
+    }
+    return true;
+  }
+
+ private:
+  struct Target {
+    int q_index, v_index;
+    double goal;
+  };
+  std::vector<Target> joints_;
+  double k_p_, k_d_, m_;
+  int nv_ = 0;
+};
+
+}  // namespace
+
+RMPKIT_PLUGIN_LIBRARY(rmpkit::leafPlugin<Posture>("rmp/posture",
+                                                  "c-space target q0 on the 1-DoF joints, a weak regulariser (below the root)"))
