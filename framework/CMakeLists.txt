@@ -4,6 +4,7 @@ add_library(rmpkit_core SHARED
   src/errors.cpp
   src/json.cpp
   src/parameters.cpp
+  src/plugin_helpers.cpp
   src/plugin_registry.cpp
   src/simulation.cpp
   src/kinematics.cpp

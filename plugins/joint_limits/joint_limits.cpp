@@ -19,6 +19,7 @@
 #include <cmath>
 
 #include <rmpkit/kinematics.hpp>
+#include <rmpkit/plugin_helpers.hpp>
 
 namespace rmpkit::plugins {
 
@@ -80,16 +81,8 @@ JointLimits::JointLimits(const PluginContext& context)
     for (const auto& joint : robot.joints())
       if (joint.type == JointType::Revolute || joint.type == JointType::Prismatic) names.push_back(joint.name);
   if (names.empty()) throw ParameterError("joints", "robot '" + robot.name() + "' has no bounded joint to guard");
-  std::vector<std::string> known;
-  for (const auto& joint : robot.joints()) known.push_back(joint.name);
   for (std::size_t k = 0; k < names.size(); ++k) {
-    const auto index = robot.findJoint(names[k]);
-    if (!index) {
-      const std::string note = suggestionNote(names[k], known, "its joints");
-      throw ParameterError("joints", "robot '" + robot.name() + "' has no joint '" + names[k] + "'",
-                           note.substr(note.find("note: ") + 6), static_cast<int>(k));
-    }
-    const Joint& joint = robot.joints()[*index];
+    const Joint& joint = requireJoint(robot, names[k], "joints", static_cast<int>(k));
     if (joint.type != JointType::Revolute && joint.type != JointType::Prismatic)
       throw ParameterError("joints", "joint '" + names[k] + "' is " + jointTypeName(joint.type) +
                                          " and has no position limits; expected revolute or prismatic joints",

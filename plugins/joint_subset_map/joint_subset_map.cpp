@@ -4,6 +4,7 @@
 //     type: map/joint_subset
 //     params: {joints: [panda_joint1, panda_joint2]}
 #include <rmpkit/plugin.hpp>
+#include <rmpkit/plugin_helpers.hpp>
 #include <rmpkit/task_maps.hpp>
 
 namespace {
@@ -14,19 +15,10 @@ std::vector<std::string> checkedJoints(const rmpkit::PluginContext& context) {
   std::vector<std::string> joints = context.params.list("joints");
   if (joints.empty()) joints = rmpkit::JointSubsetMap::allSingleDofJoints(robot);
   if (joints.empty()) throw rmpkit::ParameterError("joints", "robot '" + robot.name() + "' has no 1-DoF joint to select");
-  std::vector<std::string> names;
-  for (const auto& joint : robot.joints()) names.push_back(joint.name);
   for (std::size_t k = 0; k < joints.size(); ++k) {
-    const std::string& name = joints[k];
-    const auto index = robot.findJoint(name);
-    if (!index) {
-      const std::string note = rmpkit::suggestionNote(name, names, "its joints");
-      throw rmpkit::ParameterError("joints", "robot '" + robot.name() + "' has no joint '" + name + "'",
-                                   note.substr(note.find("note: ") + 6), static_cast<int>(k));
-    }
-    if (robot.joints()[*index].nv != 1)
-      throw rmpkit::ParameterError("joints", "joint '" + name + "' is " +
-                                   rmpkit::jointTypeName(robot.joints()[*index].type) +
+    const rmpkit::Joint& joint = rmpkit::requireJoint(robot, joints[k], "joints", static_cast<int>(k));
+    if (joint.nv != 1)
+      throw rmpkit::ParameterError("joints", "joint '" + joints[k] + "' is " + rmpkit::jointTypeName(joint.type) +
                                    "; expected revolute, continuous or prismatic joints", "", static_cast<int>(k));
   }
   return joints;

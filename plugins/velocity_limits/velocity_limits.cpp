@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include <rmpkit/plugin.hpp>
+#include <rmpkit/plugin_helpers.hpp>
 
 namespace {
 
@@ -40,16 +41,8 @@ class VelocityLimits : public rmpkit::LeafPolicy {
         if (joint.nv == 1 && std::isfinite(joint.limits.velocity)) names.push_back(joint.name);
     if (names.empty())
       throw rmpkit::ParameterError("joints", "robot '" + robot.name() + "' has no 1-DoF joint with a velocity limit");
-    std::vector<std::string> known;
-    for (const auto& joint : robot.joints()) known.push_back(joint.name);
     for (std::size_t k = 0; k < names.size(); ++k) {
-      const auto index = robot.findJoint(names[k]);
-      if (!index) {
-        const std::string note = rmpkit::suggestionNote(names[k], known, "its joints");
-        throw rmpkit::ParameterError("joints", "robot '" + robot.name() + "' has no joint '" + names[k] + "'",
-                                     note.substr(note.find("note: ") + 6), static_cast<int>(k));
-      }
-      const rmpkit::Joint& joint = robot.joints()[*index];
+      const rmpkit::Joint& joint = rmpkit::requireJoint(robot, names[k], "joints", static_cast<int>(k));
       if (joint.nv != 1 || !std::isfinite(joint.limits.velocity))
         throw rmpkit::ParameterError("joints", "joint '" + names[k] + "' has no velocity limit in the URDF", "",
                                      static_cast<int>(k));
