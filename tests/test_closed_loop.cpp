@@ -72,9 +72,10 @@ TEST_CASE("the Panda reaches 100 seeded random poses from random starts and neve
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> offset(-0.8, 0.8);
   const int tcp = robot->linkIndex("panda_hand_tcp");
+  const int trials = test::sampleCount(100, 20);
   int reached = 0;
   std::ostringstream misses;
-  for (int trial = 0; trial < 100; ++trial) {
+  for (int trial = 0; trial < trials; ++trial) {
     Eigen::VectorXd start(7), goal_q(7);
     for (int i = 0; i < 7; ++i) {
       const JointLimits& limits = robot->joints()[static_cast<std::size_t>(i)].limits;
@@ -123,8 +124,9 @@ TEST_CASE("the Panda reaches 100 seeded random poses from random starts and neve
   INFO(misses.str());
   // Issue #4 asks for all 100; this tree does not get there (measured 96 for this seed). The misses end at rest
   // against the elbow's (joint 4's) upper limit, the nearly straight arm, where the six other joints are singular:
-  // a local minimum of a reactive policy, checked above. This project's floor is 95 of 100.
-  CHECK(reached >= 95);
+  // a local minimum of a reactive policy, checked above. This project's floor is 95 of 100 (19 of the first 20
+  // in the sanitizer pass, which runs only those).
+  CHECK(reached >= trials - trials / 20);
 }
 
 TEST_CASE("the planar arm given a target out of reach settles at the closest point without oscillating",

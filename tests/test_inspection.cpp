@@ -1,7 +1,8 @@
-// The inspection mission (configs/inspection/free_flyer.yaml): with task adaptation and the simulated operator,
-// every transition converges and every task is reached, for every seed.
+// The inspection missions (configs/inspection/free_flyer.yaml, panda.yaml): with task adaptation and the simulated
+// operator, every transition converges and every task is reached, for every seed.
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <catch2/catch.hpp>
@@ -19,29 +20,51 @@ int count(const std::string& text, const std::string& what) {
 }
 }  // namespace
 
-TEST_CASE("the free flyer's inspection mission: every transition converges for every seed", "[inspection]") {
-  const std::string config = test::sourcePath("configs/inspection/free_flyer.yaml");
-  for (unsigned long long seed = 1; seed <= 5; ++seed) {
+namespace {
+// Runs the mission for the seeds; every transition must converge and every task be reached. Returns the smallest
+// clearance between the robot and the world or itself over all seeds (m; infinity without collision checks).
+double checkMission(const std::string& config, int seeds, double standoff_tolerance) {
+  double min_clearance = std::numeric_limits<double>::infinity();
+  for (unsigned long long seed = 1; seed <= static_cast<unsigned long long>(seeds); ++seed) {
     LoadOptions options;
     options.seed = seed;
     const Experiment experiment = loadExperiment(config, options);
-    const auto out = (std::filesystem::temp_directory_path() / ("rmpkit_inspection_" + std::to_string(seed))).string();
+    const auto out = (std::filesystem::temp_directory_path() /
+                      ("rmpkit_inspection_" + std::filesystem::path(config).stem().string() + std::to_string(seed)))
+                         .string();
     const RunResult result = runExperiment(experiment, RunOptions{out, {}});
     std::ifstream file(out + "/summary.json");
     const std::string summary((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-    INFO("seed " << seed << "\n" << summary.substr(summary.find("\"input\"")));
+    INFO(config << ", seed " << seed << "\n" << summary.substr(summary.find("\"input\"")));
     REQUIRE(result.ok);
     CHECK(result.fault_events == 0);
+    CHECK(result.joint_limit_violations == 0);
     CHECK(result.stop_reason == "input_done");  // stop_after_input: a second after the operator's last task
     CHECK(result.t_end < experiment.simulation.duration);
     CHECK_THAT(summary, Catch::Contains("\"tasks_completed\": 6"));
     CHECK(count(summary, "\"converged\": true") == 6);
     CHECK(count(summary, "\"t_reach_s\": null") == 0);
-    // The stand-off held the tool at 0.3 m from the wall.
+    // The stand-off held the tool at its distance from the wall.
     for (const TargetResult& target : result.targets)
-      if (target.path == "/tree/standoff/keep") CHECK(target.final_error < 0.005);
+      if (target.path == "/tree/standoff/keep") CHECK(target.final_error < standoff_tolerance);
+    for (const RunMetric& metric : result.metrics)
+      if (metric.key == "min_clearance_m") min_clearance = std::min(min_clearance, metric.value);
     std::filesystem::remove_all(out);
   }
+  return min_clearance;
+}
+}  // namespace
+
+TEST_CASE("the free flyer's inspection mission: every transition converges for every seed", "[inspection]") {
+  checkMission(test::sourcePath("configs/inspection/free_flyer.yaml"), test::sampleCount(5, 1), 0.005);
+}
+
+// The arm's mission runs among the tank's wall panels with self-collision checks: it must stay clear of both.
+TEST_CASE("the arm's inspection mission: every transition converges for every seed, clear of the wall and itself",
+          "[inspection][panda]") {
+  const double clearance = checkMission(test::sourcePath("configs/inspection/panda.yaml"), test::sampleCount(3, 1), 0.005);
+  CHECK(clearance > 0.0);
+  CHECK(clearance < 0.15);  // the map reported pairs inside its influence radius: the checks were active
 }
 
 TEST_CASE("rmpkit describe shows the input space, the conflict groups, the adapter and the operator", "[inspection][cli]") {

@@ -22,7 +22,9 @@ root=$(pwd)
 
 build_and_test() {  # build_dir, extra cmake arguments...
   local dir=$1; shift
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRMPKIT_BUILD_TESTS=ON \
+  # Release at -O2 without debug information unless the caller says otherwise: -g costs about a third of the
+  # compile time of the Eigen-heavy files, and CI needs no debugger.
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" -DRMPKIT_BUILD_TESTS=ON \
         -DRMPKIT_WARNINGS_AS_ERRORS=ON "$@" >/dev/null
   cmake --build "$dir" -j "$jobs"
   # Catch2's test discovery runs each test binary; one that cannot start registers no tests without failing
@@ -60,9 +62,13 @@ if [[ $sanitize -eq 1 ]]; then
   # One clang build serves both the sanitizers and libFuzzer (which needs clang): the suite under ASan + UBSan,
   # then the fuzzer. Warnings are enforced by the GCC build.
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer build (clang), with the fuzzer =="
+  # -O1 and line tables only: the sanitizers' usual setting, with file:line in their stack traces. The long
+  # closed-loop tests draw fewer samples here (RMPKIT_QUICK_TESTS, tests/support/test_support.hpp): this pass
+  # looks for memory and undefined-behaviour errors; the plain pass checked the statistics on the full counts.
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  export RMPKIT_QUICK_TESTS=1
   build_and_test build-sanitize -DCMAKE_CXX_COMPILER=clang++ -DRMPKIT_SANITIZE=ON -DRMPKIT_BUILD_FUZZERS=ON \
-                 -DRMPKIT_WARNINGS_AS_ERRORS=OFF
+                 -DRMPKIT_WARNINGS_AS_ERRORS=OFF -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only -DNDEBUG"
   fuzz
 else
   build_and_test build

@@ -6,7 +6,7 @@
 #              what the adapter reads (no rotation input)
 #   sota       Khoramshahi & Billard 2019 (adapter/ds_belief): one DS per task in Cartesian space, beliefs from
 #              the real velocity; the operator pushes in Cartesian x, y, z
-# Not yet here (issue #6): the 7-DoF arm.
+# The same five on the 7-DoF arm (panda*.yaml: the Panda inside a tank, probing its wall).
 study:
   seeds: 10
   variants:
@@ -18,3 +18,8 @@ study:
     # null task after the first transition (plugins/ds_belief/README.md).
     - {method: sota, robot: free_flyer, config: free_flyer_sota.yaml, set: ["adapter.params.rotation_length=0"]}
     - {method: sota_se3, robot: free_flyer, config: free_flyer_sota.yaml}
+    - {method: ours, robot: panda, config: panda.yaml}
+    - {method: manual_2d, robot: panda, config: panda_manual2d.yaml}
+    - {method: manual_3d, robot: panda, config: panda_manual3d.yaml}
+    - {method: sota, robot: panda, config: panda_sota.yaml, set: ["adapter.params.rotation_length=0"]}
+    - {method: sota_se3, robot: panda, config: panda_sota.yaml}

@@ -94,13 +94,14 @@ LoopResult runLoop(const std::shared_ptr<const RobotModel>& robot, const std::sh
 }  // namespace
 
 TEST_CASE("closed loop: 50 random worlds of 5 to 20 obstacles, random targets, no penetration", "[collision][loop]") {
+  const int worlds = test::sampleCount(50, 8);
   const auto robot = test::loadRobot("panda/panda.urdf");
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   int targets = 0, reached = 0;
   double worst_clearance = std::numeric_limits<double>::infinity();
   Kinematics kin(*robot);
-  for (int world_index = 0; world_index < 50; ++world_index) {
+  for (int world_index = 0; world_index < worlds; ++world_index) {
     // Obstacles around the arm, none within 0.08 m of it in the ready pose; a floor below everything.
     const int count = 5 + static_cast<int>(unit(rng) * 16);
     World world;
@@ -152,7 +153,7 @@ TEST_CASE("closed loop: 50 random worlds of 5 to 20 obstacles, random targets, n
   }
   WARN("random worlds: " << reached << " of " << targets << " targets reached within 2 cm in 3 s; smallest clearance "
                          << worst_clearance << " m");
-  CHECK(targets >= 90);
+  CHECK(targets >= 0.9 * 2 * worlds);  // a target that cannot be placed clear of the world is skipped
   CHECK(reached >= 0.9 * targets);
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
@@ -57,6 +58,11 @@ std::string allJointTypesUrdf() {
   </joint>
 </robot>
 )";
+}
+
+int sampleCount(int full, int quick) {
+  const char* flag = std::getenv("RMPKIT_QUICK_TESTS");
+  return flag != nullptr && std::string(flag) == "1" ? quick : full;
 }
 
 Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng) {

@@ -34,6 +34,11 @@ struct CliRun {
 /// Runs the built rmpkit CLI with a shell-quoted argument string.
 CliRun runCli(const std::string& arguments, bool merge_stderr = false);
 
+/// How many samples a long closed-loop test draws: `full`, or `quick` when the environment sets
+/// RMPKIT_QUICK_TESTS=1 (the sanitizer pass of tools/run_tests.sh: the same code ~10x slower, run for memory and
+/// undefined-behaviour errors, while the plain pass checks the statistics on the full count).
+int sampleCount(int full, int quick);
+
 /// ‖a − b‖ <= tolerance · max(‖b‖, floor) (Frobenius norms): a relative comparison that survives b = 0.
 bool relativelyClose(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double tolerance, double floor = 1.0);
 
