@@ -7,9 +7,9 @@
 #   build/bin/rmpkit run configs/inspection/panda.yaml --out out/panda
 # The free-flying robot's version of this mission: free_flyer.yaml. The tasks keep its layout: four along the arc at
 # one height, two above; the arc positions are the free flyer's scaled to the arm's reach.
-# Generated geometry: task i's probe position is (0.5 cos(arc/0.7), 0.5 sin(arc/0.7), height),
-# with (arc, height) of the chart targets below; heading i's goal is R_face R_z(a) R_y(b), R_face = probe z towards
-# the wall, probe x up.
+# Written by tools/panda_inspection_configs.py: edit that, not this file. Task i's probe position is
+# (0.5 cos(arc/0.7), 0.5 sin(arc/0.7), height) with (arc, height) of the chart targets below; heading i's goal is
+# R_face R_z(a) R_y(b), R_face: probe z towards the wall, probe x up.
 robot:
   urdf: ../../robots/panda/panda.urdf
   q0: [-1.2, -0.45, 0.0, -2.3, 0.0, 1.85, 0.785398]
