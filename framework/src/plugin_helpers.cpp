@@ -82,4 +82,13 @@ Eigen::Vector3d requireDirection(const Parameters& params, const std::string& pa
   return direction.normalized();
 }
 
+NodeId requireTarget(const RmpTree& tree, const std::string& path, const std::string& parameter, std::size_t index) {
+  const auto id = tree.findNode(path);
+  if (!id) throw ParameterError(parameter, "there is no node '" + path + "'", "", static_cast<int>(index));
+  const TreeNode& node = tree.nodes()[static_cast<std::size_t>(*id)];
+  if (node.kind != TreeNode::Kind::Leaf || !node.leaf->hasGoal())
+    throw ParameterError(parameter, "'" + path + "' is not a target (a leaf with a goal)", "", static_cast<int>(index));
+  return *id;
+}
+
 }  // namespace rmpkit

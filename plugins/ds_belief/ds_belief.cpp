@@ -25,6 +25,7 @@
 #include <rmpkit/input_space.hpp>
 #include <rmpkit/lie.hpp>
 #include <rmpkit/plugin.hpp>
+#include <rmpkit/plugin_helpers.hpp>
 
 #include "belief.hpp"
 
@@ -94,17 +95,12 @@ class DsBelief : public rmpkit::Adapter {
   std::unique_ptr<rmpkit::Workspace> prepare(const rmpkit::RmpTree& tree) const override {
     auto s = std::make_unique<State>();
     auto target = [&](const std::string& path, const char* param, std::size_t index) {
-      const auto id = tree.findNode(path);
-      if (!id || tree.nodes()[static_cast<std::size_t>(*id)].kind != rmpkit::TreeNode::Kind::Leaf ||
-          !tree.nodes()[static_cast<std::size_t>(*id)].leaf->hasGoal())
-        throw rmpkit::ParameterError(param, id ? "'" + path + "' is not a target (a leaf with a goal)"
-                                               : "there is no node '" + path + "'",
-                                     "", static_cast<int>(index));
+      const NodeId id = rmpkit::requireTarget(tree, path, param, index);
       for (NodeId seen : s->position_leaves)
-        if (seen == *id) throw rmpkit::ParameterError(param, "'" + path + "' is named twice", "", static_cast<int>(index));
+        if (seen == id) throw rmpkit::ParameterError(param, "'" + path + "' is named twice", "", static_cast<int>(index));
       for (NodeId seen : s->rotation_leaves)
-        if (seen == *id) throw rmpkit::ParameterError(param, "'" + path + "' is named twice", "", static_cast<int>(index));
-      return *id;
+        if (seen == id) throw rmpkit::ParameterError(param, "'" + path + "' is named twice", "", static_cast<int>(index));
+      return id;
     };
     for (std::size_t k = 0; k < position_paths_.size(); ++k)
       s->position_leaves.push_back(target(position_paths_[k], "position_targets", k));

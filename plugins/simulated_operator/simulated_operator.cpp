@@ -27,6 +27,7 @@
 #include <rmpkit/input_space.hpp>
 #include <rmpkit/json.hpp>
 #include <rmpkit/plugin.hpp>
+#include <rmpkit/plugin_helpers.hpp>
 
 namespace {
 
@@ -132,18 +133,13 @@ class SimulatedOperator : public rmpkit::InputSource {
     auto s = std::make_unique<State>();
     std::vector<NodeId> parents;
     auto add = [&](const std::string& path, std::size_t task, bool rotation, const char* param, std::size_t index) {
-      const auto id = tree.findNode(path);
-      if (!id || tree.nodes()[static_cast<std::size_t>(*id)].kind != rmpkit::TreeNode::Kind::Leaf ||
-          !tree.nodes()[static_cast<std::size_t>(*id)].leaf->hasGoal())
-        throw rmpkit::ParameterError(param, (id ? "'" + path + "' is not a target (a leaf with a goal)"
-                                                : "there is no node '" + path + "'"),
-                                     "", static_cast<int>(index));
+      const NodeId id = rmpkit::requireTarget(tree, path, param, index);
       s->task_leaves[task].push_back(s->leaves.size());
-      s->leaves.push_back(*id);
+      s->leaves.push_back(id);
       s->leaf_task.push_back(static_cast<int>(task));
       s->leaf_is_rotation.push_back(rotation);
-      s->way.push_back(Eigen::VectorXd::Zero(tree.nodes()[static_cast<std::size_t>(*id)].dim));
-      parents.push_back(tree.nodes()[static_cast<std::size_t>(*id)].parent);
+      s->way.push_back(Eigen::VectorXd::Zero(tree.nodes()[static_cast<std::size_t>(id)].dim));
+      parents.push_back(tree.nodes()[static_cast<std::size_t>(id)].parent);
     };
     s->task_leaves.resize(position_paths_.size());
     for (std::size_t k = 0; k < position_paths_.size(); ++k) {

@@ -1,4 +1,4 @@
-// Helpers plugin constructors share: robot look-ups that fail with a ParameterError naming the parameter.
+// Helpers plugin constructors share: robot and tree look-ups that fail with a ParameterError naming the parameter.
 #pragma once
 
 #include <string>
@@ -9,6 +9,7 @@
 #include "rmpkit/plugin.hpp"
 #include "rmpkit/relative_frame.hpp"
 #include "rmpkit/robot_model.hpp"
+#include "rmpkit/tree.hpp"
 
 namespace rmpkit {
 
@@ -43,5 +44,9 @@ Eigen::Matrix3d requireRotation(const Parameters& params, const std::string& pre
 
 /// The vector parameter `parameter` (3 entries) scaled to unit length; throws ParameterError if it is zero.
 Eigen::Vector3d requireDirection(const Parameters& params, const std::string& parameter);
+
+/// The target leaf (a leaf with a goal) at tree path `path`, entry `index` of list parameter `parameter`; throws
+/// ParameterError "there is no node '<path>'" or "'<path>' is not a target (a leaf with a goal)".
+NodeId requireTarget(const RmpTree& tree, const std::string& path, const std::string& parameter, std::size_t index);
 
 }  // namespace rmpkit
