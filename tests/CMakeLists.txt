@@ -13,7 +13,7 @@ add_library(rmpkit_test_main STATIC main.cpp)
 target_link_libraries(rmpkit_test_main PUBLIC Catch2::Catch2)
 
 add_library(rmpkit_test_support STATIC support/test_support.cpp support/allocation_counter.cpp
-  support/task_map_check.cpp support/plugin_test.cpp)
+  support/task_map_check.cpp support/plugin_test.cpp support/adapter_loop.cpp)
 target_include_directories(rmpkit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rmpkit_test_support PUBLIC rmpkit_core Catch2::Catch2)
 target_compile_definitions(rmpkit_test_support PUBLIC ${RMPKIT_TEST_DEFINITIONS})

@@ -9,6 +9,7 @@
 
 #include "belief.hpp"
 #include "rmpkit/config.hpp"
+#include "support/adapter_loop.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/test_support.hpp"
 
@@ -177,48 +178,10 @@ std::string twoTasks(const std::string& adapter_params, const std::string& goals
          "simulation: {duration: 1.0, dt: 0.002}\n";
 }
 
-struct Loop {
-  Experiment experiment;
-  TreeData data;
-  std::unique_ptr<Workspace> workspace;
-  Eigen::VectorXd q, v, weights, u;
-  double t = 0.0;
-
-  explicit Loop(const std::string& yaml)
-      : experiment(loadExperimentFromString(yaml, "sota.yaml", "")),
-        data(experiment.tree->createData()),
-        workspace(experiment.adapter->prepare(*experiment.tree)),
-        q(experiment.q0),
-        v(experiment.qd0),
-        weights(static_cast<Eigen::Index>(experiment.tree->nodes().size())),
-        u(Eigen::VectorXd::Zero(3)) {}
-
-  NodeId id(const std::string& path) const { return *experiment.tree->findNode(path); }
-  double alpha(const std::string& path) const { return data.weight(id(path)); }
-  Eigen::VectorXd channels() const {
-    Eigen::VectorXd values(static_cast<Eigen::Index>(experiment.adapter->channelNames(workspace.get()).size()));
-    experiment.adapter->channels(workspace.get(), values);
-    return values;
-  }
-
-  bool step() {
-    const RmpTree& tree = *experiment.tree;
-    const double dt = experiment.simulation.dt;
-    tree.pushforward(data, q, v);
-    tree.evaluateLeaves(data, t);
-    for (Eigen::Index i = 0; i < weights.size(); ++i) weights[i] = data.weight(static_cast<NodeId>(i));
-    const bool ok = experiment.adapter->update(AdapterInput{tree, data, u, t, dt}, weights, workspace.get());
-    for (Eigen::Index i = 1; i < weights.size(); ++i) data.setWeight(static_cast<NodeId>(i), weights[i]);
-    tree.pullback(data);
-    tree.resolve(data);
-    v += dt * data.acceleration();
-    experiment.robot->integrate(q, v, dt, q);
-    t += dt;
-    return ok;
-  }
-  void run(double seconds) {
-    for (int k = 0; k < static_cast<int>(seconds / experiment.simulation.dt); ++k) REQUIRE(step());
-  }
+// The shared adapter loop; run() must succeed at every step.
+struct Loop : test::AdapterLoop {
+  explicit Loop(const std::string& yaml) : AdapterLoop(yaml, "sota.yaml") {}
+  void run(double seconds) { REQUIRE(AdapterLoop::run(seconds)); }
 };
 
 }  // namespace
