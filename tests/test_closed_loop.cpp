@@ -131,7 +131,7 @@ TEST_CASE("the Panda reaches 100 seeded random poses from random starts and neve
 
 TEST_CASE("the planar arm given a target out of reach settles at the closest point without oscillating",
           "[closed_loop][planar]") {
-  const auto out = (std::filesystem::temp_directory_path() / "rmpkit_planar_out_of_reach").string();
+  const auto out = test::scratchPath("rmpkit_planar_out_of_reach");
   LoadOptions options;
   options.overrides = {"outputs.log_every=1"};
   const Experiment experiment = loadExperiment(test::sourcePath("configs/examples/planar_out_of_reach.yaml"), options);
@@ -189,7 +189,7 @@ TEST_CASE("the free flyer turns by 170 degrees from its configuration file", "[c
 
 // reach_time_s is when the error entered its tolerance for good: recomputed here from the logged states.
 TEST_CASE("summary.json lists every target with its final error and reach time", "[closed_loop][summary]") {
-  const auto out = (std::filesystem::temp_directory_path() / "rmpkit_targets_summary").string();
+  const auto out = test::scratchPath("rmpkit_targets_summary");
   LoadOptions options;
   options.overrides = {"outputs.log_every=1", "simulation.duration=3.0", "simulation.stop_speed=0"};
   const Experiment experiment = loadExperiment(test::sourcePath("configs/examples/panda_pose.yaml"), options);

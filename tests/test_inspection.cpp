@@ -29,9 +29,8 @@ double checkMission(const std::string& config, int seeds, double standoff_tolera
     LoadOptions options;
     options.seed = seed;
     const Experiment experiment = loadExperiment(config, options);
-    const auto out = (std::filesystem::temp_directory_path() /
-                      ("rmpkit_inspection_" + std::filesystem::path(config).stem().string() + std::to_string(seed)))
-                         .string();
+    const auto out =
+        test::scratchPath("rmpkit_inspection_" + std::filesystem::path(config).stem().string() + std::to_string(seed));
     const RunResult result = runExperiment(experiment, RunOptions{out, {}});
     std::ifstream file(out + "/summary.json");
     const std::string summary((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());

@@ -79,7 +79,7 @@ TEST_CASE("a study gives the same rows with one job or two, and its shards merge
   two.jobs = 2;
   CHECK(sameRows(runStudy(spec, two), sequential));
 
-  const auto dir = (std::filesystem::temp_directory_path() / "rmpkit_study_shards").string();
+  const auto dir = test::scratchPath("rmpkit_study_shards");
   std::filesystem::create_directories(dir);
   std::vector<StudyRow> merged;
   for (int shard = 1; shard <= 3; ++shard) {
@@ -109,7 +109,7 @@ TEST_CASE("study.csv: empty cells where a time was never reached; bad files are 
   row.t_conv_pos_s = 1.5;
   row.effort = 2.25;
   row.direction_changes = 3;
-  const auto dir = (std::filesystem::temp_directory_path() / "rmpkit_study_csv").string();
+  const auto dir = test::scratchPath("rmpkit_study_csv");
   std::filesystem::create_directories(dir);
   writeStudyCsv(dir + "/study.csv", {row});
   CHECK(readText(dir + "/study.csv") == std::string(kStudyCsvHeader) + "\nours,arm,7,start,2,0,1.5,,,2.25,3\n");
@@ -142,7 +142,7 @@ TEST_CASE("the study table gives median and quartiles per method and transition"
 }
 
 TEST_CASE("rmpkit study in shards and rmpkit merge give the table of the whole study", "[study][cli]") {
-  const auto dir = (std::filesystem::temp_directory_path() / "rmpkit_study_cli").string();
+  const auto dir = test::scratchPath("rmpkit_study_cli");
   std::filesystem::remove_all(dir);
   const std::string study = test::sourcePath("tests/studies/small_study.yaml");
   const auto whole = test::runCli("study " + study + " --jobs 2 --out " + dir + "/whole");

@@ -23,7 +23,7 @@ namespace {
 using namespace rmpkit::collision::test_helpers;
 
 std::string tempDir() {
-  const auto dir = std::filesystem::temp_directory_path() / "rmpkit_collision_test";
+  const auto dir = std::filesystem::path(test::scratchPath("rmpkit_collision_test"));
   std::filesystem::create_directories(dir);
   return dir.string();
 }

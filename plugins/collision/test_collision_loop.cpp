@@ -222,7 +222,7 @@ TEST_CASE("closed loop: configs/examples/panda_obstacles.yaml reaches its goal p
 
 TEST_CASE("rmpkit run on the example: summary.json has min_clearance_m, closest_pair, pairs_checked_per_step",
           "[collision][loop]") {
-  const auto out = std::filesystem::temp_directory_path() / "rmpkit_collision_summary";
+  const auto out = std::filesystem::path(test::scratchPath("rmpkit_collision_summary"));
   std::filesystem::remove_all(out);
   const auto run = test::runCli("run " + test::sourcePath("configs/examples/panda_obstacles.yaml") + " --out " +
                                 out.string() + " --quiet");

@@ -14,7 +14,7 @@ using namespace rmpkit;
 namespace {
 
 std::string writeFile(const std::string& name, const std::string& text) {
-  const auto path = (std::filesystem::temp_directory_path() / name).string();
+  const auto path = test::scratchPath(name);
   std::ofstream(path) << text;
   return path;
 }

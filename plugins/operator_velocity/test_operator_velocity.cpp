@@ -55,7 +55,7 @@ TEST_CASE("rmp/operator_velocity rejects bad parameters by message", "[operator_
 }
 
 TEST_CASE("a CSV push drives the free flyer's tool at K u through rmp/operator_velocity", "[operator_velocity]") {
-  const auto csv = (std::filesystem::temp_directory_path() / "rmpkit_push.csv").string();
+  const auto csv = test::scratchPath("rmpkit_push.csv");
   std::ofstream(csv) << "t,ux,uy,uz\n0,0,0,0\n0.5,1,0,0\n2.5,0,0,0\n";
   const std::string yaml =
       "robot:\n  urdf: " + test::sourcePath("robots/free_flyer/inspection_drone.urdf") + "\n  q0: [0, 0, 1, 1, 0, 0, 0]\n"

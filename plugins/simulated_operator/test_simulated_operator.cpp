@@ -101,7 +101,7 @@ TEST_CASE("the operator visits its sequence and reports every transition", "[sim
   const Experiment experiment = loadExperimentFromString(
       operatorConfig("{position_targets: [/tree/tool/a, /tree/tool/b], sequence: [1, 0], delay: 0.3, noise: 0.02}"),
       "operator.yaml", "");
-  const auto out = (std::filesystem::temp_directory_path() / "rmpkit_operator_summary").string();
+  const auto out = test::scratchPath("rmpkit_operator_summary");
   const std::string summary = summaryOf(experiment, out);
   CHECK_THAT(summary, Catch::Contains("\"input\": {\"type\": \"input/simulated_operator\", \"tasks_completed\": 2, "
                                       "\"transitions\": [{\"from\": null, \"to\": 1, \"started\": true, \"converged\": true, "));

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
@@ -58,6 +59,10 @@ std::string allJointTypesUrdf() {
   </joint>
 </robot>
 )";
+}
+
+std::string scratchPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()))).string();
 }
 
 int sampleCount(int full, int quick) {

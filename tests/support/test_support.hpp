@@ -34,6 +34,10 @@ struct CliRun {
 /// Runs the built rmpkit CLI with a shell-quoted argument string.
 CliRun runCli(const std::string& arguments, bool merge_stderr = false);
 
+/// A path in the temporary directory unique to this process: temp/<name>_<pid>. Tests write there so that two
+/// builds' suites (or two ctest jobs) never share a file.
+std::string scratchPath(const std::string& name);
+
 /// How many samples a long closed-loop test draws: `full`, or `quick` when the environment sets
 /// RMPKIT_QUICK_TESTS=1 (the sanitizer pass of tools/run_tests.sh: the same code ~10x slower, run for memory and
 /// undefined-behaviour errors, while the plain pass checks the statistics on the full count).
