@@ -62,7 +62,10 @@ std::string allJointTypesUrdf() {
 }
 
 std::string scratchPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()))).string();
+  const std::filesystem::path file(name);  // the process id goes before the extension: name_<pid>.csv
+  return (std::filesystem::temp_directory_path() /
+          (file.stem().string() + "_" + std::to_string(::getpid()) + file.extension().string()))
+      .string();
 }
 
 int sampleCount(int full, int quick) {

@@ -34,7 +34,7 @@ struct CliRun {
 /// Runs the built rmpkit CLI with a shell-quoted argument string.
 CliRun runCli(const std::string& arguments, bool merge_stderr = false);
 
-/// A path in the temporary directory unique to this process: temp/<name>_<pid>. Tests write there so that two
+/// A path in the temporary directory unique to this process: temp/<stem>_<pid><extension>. Tests write there so that two
 /// builds' suites (or two ctest jobs) never share a file.
 std::string scratchPath(const std::string& name);
 
