@@ -193,11 +193,21 @@ TEST_CASE("a run writes log.csv and summary.json that agree with a direct simula
   CHECK_THAT(header, Catch::StartsWith("t,q/panda_joint1,"));
   CHECK_THAT(header, Catch::Contains(",qd/panda_joint7,weight/tree/hand,weight/tree/hand/reach,weight/tree/joints,"
                                      "weight/tree/joints/damping,status/tree/hand/reach,status/tree/joints/damping,"
-                                     "condition"));
+                                     "condition,error/tree/hand/reach"));
   int rows = 0;
-  for (std::string line; std::getline(lines, line);) ++rows;
+  std::string last;
+  for (std::string line; std::getline(lines, line);) {
+    ++rows;
+    last = line;
+  }
   CHECK(rows == 250 / 10 + 1);
+  // The last column is the target's goal error at the last step (k = 250 is logged), for `rmpkit plot`.
+  CHECK(std::stod(last.substr(last.rfind(',') + 1)) == Approx(result.targets.at(0).final_error).epsilon(1e-8));
   const std::string summary = readFile(out + "/summary.json");
+  CHECK_THAT(summary, Catch::Contains("\"joint_limits\": {\"panda_joint1\": {\"type\": \"revolute\", \"lower\": -2.8973, "
+                                      "\"upper\": 2.8973, \"velocity\": 2.175}"));
+  REQUIRE(result.targets.at(0).goal.size() == 3);
+  CHECK(Eigen::Vector3d(result.targets[0].goal.data()).isApprox(Eigen::Vector3d(0.45, 0.25, 0.35), 1e-12));
   for (const char* key : {"\"config\": \"test.yaml\"", "\"seed\": 0", "\"steps\": 250", "\"wall_time_s\": ",
                           "\"final_q\": [", "\"nan_events\": 0", "\"joint_limit_violations\": 0", "\"status\": \"ok\""})
     CHECK_THAT(summary, Catch::Contains(key));

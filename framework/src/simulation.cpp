@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include "rmpkit/json.hpp"
@@ -41,6 +42,41 @@ void accumulate(std::vector<MetricAccumulator>& metrics, const StepMetric& m) {
   ++slot->steps;
 }
 
+/// One log.csv column metric/<key>: a step figure of the task maps, combined over the maps that report it this step.
+struct StepColumn {
+  const char* key = nullptr;
+  StepMetric::Combine combine = StepMetric::Combine::Min;
+  double value = 0.0;
+  int count = 0;  ///< maps that reported it this step
+};
+
+/// Adds one map's figure to this step's column of its key; a new key gets a column only at the first step
+/// (the header is written then) and within the reserved capacity, so that a step does not allocate.
+void combineStep(std::vector<StepColumn>& columns, const StepMetric& m, bool first_step) {
+  StepColumn* slot = nullptr;
+  for (auto& c : columns)
+    if (std::strcmp(c.key, m.key) == 0) slot = &c;
+  if (slot == nullptr) {
+    if (!first_step || columns.size() == columns.capacity()) return;
+    columns.push_back(StepColumn{m.key, m.combine, 0.0, 0});
+    slot = &columns.back();
+  }
+  if (slot->count == 0) {
+    slot->value = m.value;
+  } else if (slot->combine == StepMetric::Combine::Mean) {
+    slot->value += m.value;
+  } else if (slot->combine == StepMetric::Combine::Min ? m.value < slot->value : m.value > slot->value) {
+    slot->value = m.value;
+  }
+  ++slot->count;
+}
+
+/// This step's value of a metric/ column: NaN if no map reported it.
+double stepValue(const StepColumn& column) {
+  if (column.count == 0) return std::numeric_limits<double>::quiet_NaN();
+  return column.combine == StepMetric::Combine::Mean ? column.value / column.count : column.value;
+}
+
 void writeSummary(const std::string& path, const Experiment& experiment, const RunResult& result,
                   const Workspace* input_workspace,
                   const TreeData& data) {
@@ -56,6 +92,19 @@ void writeSummary(const std::string& path, const Experiment& experiment, const R
   json.key("wall_time_s").value(result.wall_time_s);
   json.key("robot").value(experiment.robot->name());
   json.key("configuration_names").value(experiment.robot->configurationNames());
+  // The URDF limits of every one-coordinate joint, for plots (null where unbounded).
+  json.key("joint_limits").beginObject();
+  for (const auto& joint : experiment.robot->joints()) {
+    if (joint.nq != 1) continue;
+    json.key(joint.name).beginObject();
+    json.key("type").value(joint.type == JointType::Prismatic ? "prismatic" : joint.type == JointType::Continuous ? "continuous" : "revolute");
+    json.key("lower").value(joint.limits.lower);
+    json.key("upper").value(joint.limits.upper);
+    json.key("velocity").value(joint.limits.velocity);
+    json.endObject();
+  }
+  json.endObject();
+  if (experiment.input_space) json.key("input_space").value(experiment.input_space->labels);
   json.key("final_q").value(std::vector<double>(result.final_q.data(), result.final_q.data() + result.final_q.size()));
   json.key("final_qd").value(std::vector<double>(result.final_qd.data(), result.final_qd.data() + result.final_qd.size()));
   json.key("nan_events").value(result.fault_events);
@@ -72,6 +121,7 @@ void writeSummary(const std::string& path, const Experiment& experiment, const R
     json.key(target.path).beginObject();
     json.key("final_error").value(target.final_error);
     json.key("tolerance").value(target.tolerance);
+    json.key("goal").value(target.goal);
     json.key("reach_time_s");
     if (target.reach_time_s) json.value(*target.reach_time_s); else json.null();
     json.endObject();
@@ -98,6 +148,7 @@ void writeSummary(const std::string& path, const Experiment& experiment, const R
     json.key("dim").value(node.dim);
     json.key("mission").value(node.initial.mission);
     json.key("final_weight").value(data.weight(static_cast<NodeId>(i)));
+    if (!node.initial.group.empty()) json.key("group").value(node.initial.group);
     json.endObject();
   }
   json.endObject();
@@ -133,26 +184,6 @@ RunResult runExperiment(const Experiment& experiment, const RunOptions& options)
   Eigen::VectorXd adapter_values = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(adapter_channels.size()));
   Eigen::VectorXd input_values = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(input_channels.size()));
 
-  std::ofstream log;
-  if (!options.out_dir.empty()) {
-    std::filesystem::create_directories(options.out_dir);
-    if (experiment.outputs.log) {
-      log.open(options.out_dir + "/log.csv");
-      if (!log) throw Error(options.out_dir + "/log.csv: error: cannot write the log");
-      log << "t";
-      for (const auto& name : robot.configurationNames()) log << ",q/" << name;
-      for (const auto& name : robot.velocityNames()) log << ",qd/" << name;
-      for (Eigen::Index i = 0; i < u.size(); ++i) log << ",u/" << i;
-      for (std::size_t i = 1; i < node_count; ++i) log << ",weight" << tree.nodes()[i].path;
-      for (std::size_t i = 1; i < node_count; ++i)
-        if (tree.nodes()[i].kind == TreeNode::Kind::Leaf) log << ",status" << tree.nodes()[i].path;
-      for (const auto& name : adapter_channels) log << "," << name;
-      for (const auto& name : input_channels) log << "," << name;
-      log << ",condition\n";
-      log.precision(10);
-    }
-  }
-
   RunResult result;
   // Target leaves: the error is read after each step's pushforward, from the leaf's parent space.
   std::vector<NodeId> target_nodes;
@@ -160,10 +191,42 @@ RunResult runExperiment(const Experiment& experiment, const RunOptions& options)
     const TreeNode& node = tree.nodes()[i];
     if (node.kind == TreeNode::Kind::Leaf && node.leaf->hasGoal()) {
       target_nodes.push_back(static_cast<NodeId>(i));
-      result.targets.push_back(TargetResult{node.path, 0.0, node.leaf->reachTolerance(), std::nullopt});
+      result.targets.push_back(TargetResult{node.path, 0.0, node.leaf->reachTolerance(), std::nullopt, {}});
     }
   }
   std::vector<double> within_since(target_nodes.size(), -1.0);  // start of the current streak within tolerance
+  std::vector<double> target_errors(target_nodes.size(), 0.0);  // this step's goal errors, for log.csv
+  // Step figures of task maps logged as metric/<key>: the keys reported at the first step, combined over the maps.
+  std::vector<StepColumn> step_columns;
+  step_columns.reserve(32);
+
+  std::ofstream log;
+  if (!options.out_dir.empty()) {
+    std::filesystem::create_directories(options.out_dir);
+    if (experiment.outputs.log) {
+      log.open(options.out_dir + "/log.csv");
+      if (!log) throw Error(options.out_dir + "/log.csv: error: cannot write the log");
+      log.precision(10);
+    }
+  }
+  // Written at the first logged step (k = 0), once the maps' step figures are known.
+  auto write_header = [&]() {
+    log << "t";
+    for (const auto& name : robot.configurationNames()) log << ",q/" << name;
+    for (const auto& name : robot.velocityNames()) log << ",qd/" << name;
+    for (Eigen::Index i = 0; i < u.size(); ++i) log << ",u/" << i;
+    for (std::size_t i = 1; i < node_count; ++i) log << ",weight" << tree.nodes()[i].path;
+    for (std::size_t i = 1; i < node_count; ++i)
+      if (tree.nodes()[i].kind == TreeNode::Kind::Leaf) log << ",status" << tree.nodes()[i].path;
+    for (const auto& name : adapter_channels) log << "," << name;
+    for (const auto& name : input_channels) log << "," << name;
+    log << ",condition";
+    for (const TargetResult& target : result.targets) log << ",error" << target.path;
+    if (experiment.input_space)
+      for (const auto& label : experiment.input_space->labels) log << ",x" << label;
+    for (const StepColumn& column : step_columns) log << ",metric/" << column.key;
+    log << "\n";
+  };
   // Task maps that report figures (TaskMap::stepMetrics): read after each pushforward from their workspaces.
   std::vector<NodeId> map_nodes;
   for (std::size_t i = 1; i < node_count; ++i)
@@ -182,11 +245,15 @@ RunResult runExperiment(const Experiment& experiment, const RunOptions& options)
   for (; k <= steps; ++k) {
     const double t = k * dt;
     tree.pushforward(data, q, v, t);
+    for (StepColumn& column : step_columns) column.count = 0;
     for (NodeId id : map_nodes) {
       if (data.status(id) != NodeStatus::Active) continue;
       const int n = tree.node(id).map->stepMetrics(data.workspace(id), step_metrics, 8);
-      for (int m = 0; m < n; ++m)
-        if (step_metrics[m].key != nullptr) accumulate(metrics, step_metrics[m]);
+      for (int m = 0; m < n; ++m) {
+        if (step_metrics[m].key == nullptr) continue;
+        accumulate(metrics, step_metrics[m]);
+        combineStep(step_columns, step_metrics[m], k == 0);
+      }
     }
     if (experiment.input) {
       InputSourceInput in{tree, data, t, dt};
@@ -198,6 +265,7 @@ RunResult runExperiment(const Experiment& experiment, const RunOptions& options)
       const LeafInput in{data.x(node.parent), data.xd(node.parent), t, data.kinematics()};
       const double error = node.leaf->goalError(in);
       result.targets[j].final_error = error;
+      target_errors[j] = error;
       if (error <= result.targets[j].tolerance) {
         if (within_since[j] < 0.0) within_since[j] = t;
       } else {
@@ -217,6 +285,7 @@ RunResult runExperiment(const Experiment& experiment, const RunOptions& options)
     result.max_condition_number = std::max(result.max_condition_number, data.resolveReport().condition_number);
 
     if (log.is_open() && k % experiment.outputs.log_every == 0) {
+      if (k == 0) write_header();
       log << t;
       for (Eigen::Index i = 0; i < q.size(); ++i) log << "," << q[i];
       for (Eigen::Index i = 0; i < v.size(); ++i) log << "," << v[i];
@@ -228,7 +297,12 @@ RunResult runExperiment(const Experiment& experiment, const RunOptions& options)
       if (experiment.input) experiment.input->channels(input_workspace.get(), input_values);
       for (Eigen::Index i = 0; i < adapter_values.size(); ++i) log << "," << adapter_values[i];
       for (Eigen::Index i = 0; i < input_values.size(); ++i) log << "," << input_values[i];
-      log << "," << data.resolveReport().condition_number << "\n";
+      log << "," << data.resolveReport().condition_number;
+      for (double error : target_errors) log << "," << error;
+      if (experiment.input_space)
+        for (const auto& c : experiment.input_space->coordinates) log << "," << data.x(c.node)[c.index];
+      for (const StepColumn& column : step_columns) log << "," << stepValue(column);
+      log << "\n";
     }
     if (options.progress && k % progress_every == 0) options.progress(static_cast<double>(k) / steps, t);
     result.t_end = t;
@@ -291,8 +365,17 @@ RunResult runExperiment(const Experiment& experiment, const RunOptions& options)
     result.metrics.push_back(std::move(metric));
   }
   result.final_q = q;
-  for (std::size_t j = 0; j < target_nodes.size(); ++j)
+  for (std::size_t j = 0; j < target_nodes.size(); ++j) {
     if (within_since[j] >= 0.0) result.targets[j].reach_time_s = within_since[j];
+    // The goal in the parent's coordinates, x + d at the last pushforward (for plots; after the loop, so it may allocate).
+    const TreeNode& node = tree.nodes()[static_cast<std::size_t>(target_nodes[j])];
+    const Eigen::VectorXd& x = data.x(node.parent);
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(x.size());
+    if (node.leaf->goalDisplacement(LeafInput{x, data.xd(node.parent), result.t_end, data.kinematics()}, d)) {
+      d += x;
+      result.targets[j].goal.assign(d.data(), d.data() + d.size());
+    }
+  }
   result.final_qd = v;
   if (options.progress) options.progress(1.0, result.t_end);
   if (experiment.input) {

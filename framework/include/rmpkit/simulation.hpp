@@ -17,6 +17,7 @@ struct TargetResult {
   double final_error = 0.0;             ///< goal error at the last step (m, rad or the space's units)
   double tolerance = 0.0;               ///< the leaf's reach tolerance (same units)
   std::optional<double> reach_time_s;   ///< s: from then on the error stayed within tolerance; empty if it never settled
+  std::vector<double> goal;             ///< the goal x + d in the parent's coordinates at the last step; empty if unknown
 };
 
 /// A figure task maps report every step (TaskMap::stepMetrics), combined over the run.
