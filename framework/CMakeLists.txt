@@ -31,9 +31,11 @@ target_link_libraries(rmpkit_core
 target_compile_definitions(rmpkit_core PUBLIC BOOST_DLL_USE_STD_FS)
 set_target_properties(rmpkit_core PROPERTIES OUTPUT_NAME rmpkit)
 
-add_executable(rmpkit cli/main.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp)
+add_executable(rmpkit cli/main.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp
+  cli/plot_command.cpp)
 target_link_libraries(rmpkit PRIVATE rmpkit_core)
-target_compile_definitions(rmpkit PRIVATE RMPKIT_VERSION="${PROJECT_VERSION}")
+# RMPKIT_SOURCE_DIR: where `rmpkit plot` finds tools/rmpkit_plot.py when it is not installed next to the binary.
+target_compile_definitions(rmpkit PRIVATE RMPKIT_VERSION="${PROJECT_VERSION}" RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Examples: trees built by hand in C++.
 add_executable(rmpkit_reach_by_hand examples/reach_by_hand.cpp)
@@ -47,3 +49,5 @@ set_target_properties(rmpkit PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTAL
 install(TARGETS rmpkit_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS rmpkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/rmpkit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# `rmpkit plot` runs <prefix>/share/rmpkit/rmpkit_plot.py.
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/rmpkit_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rmpkit)

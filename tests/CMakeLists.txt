@@ -53,6 +53,11 @@ add_test(NAME "install: the installed rmpkit finds its plugins"
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${PROJECT_BINARY_DIR}/install-test
           -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 
+# `rmpkit plot` (python3-matplotlib) renders every figure of short runs and a small study as valid PNGs.
+add_test(NAME "plot: rmpkit plot writes valid PNG figures of runs and studies"
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rmpkit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK=${PROJECT_BINARY_DIR}/plot-test -P ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.cmake)
+
 # The conformance battery runs over every registered leaf policy and task map.
 add_executable(rmpkit_conformance conformance/test_conformance.cpp)
 target_link_libraries(rmpkit_conformance PRIVATE rmpkit_test_main rmpkit_test_support yaml-cpp)

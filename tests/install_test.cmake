@@ -16,5 +16,8 @@ execute_process(COMMAND ${PREFIX}/bin/rmpkit run ${SOURCE_DIR}/configs/examples/
 if(NOT status EQUAL 0 OR NOT EXISTS ${PREFIX}/run/summary.json)
   message(FATAL_ERROR "installed rmpkit run: status ${status}\n${out}\n${err}")
 endif()
+if(NOT EXISTS ${PREFIX}/share/rmpkit/rmpkit_plot.py)
+  message(FATAL_ERROR "cmake --install did not install share/rmpkit/rmpkit_plot.py (rmpkit plot)")
+endif()
 file(REMOVE_RECURSE ${PREFIX})
 message(STATUS "installed rmpkit found its plugins and ran")

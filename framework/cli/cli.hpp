@@ -31,6 +31,9 @@ int runStudyCommand(const std::vector<std::string>& args);
 /// `rmpkit merge SHARDS...`: the shards' study tables as one study.csv and study.md.
 int runMergeCommand(const std::vector<std::string>& args);
 
+/// `rmpkit plot DIR`: PNG figures of a run or a study, drawn by rmpkit_plot.py with python3 and matplotlib.
+int runPlotCommand(const std::vector<std::string>& args);
+
 /// Parses "v1,v2,..." into finite numbers; throws UsageError naming the option on bad text.
 std::vector<double> parseNumberList(const std::string& option, const std::string& text);
 

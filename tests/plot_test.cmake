@@ -1,0 +1,92 @@
+# `rmpkit plot` on short runs and a small study: every expected figure is a PNG (signature, IHDR size) of a sensible
+# file size; and the errors for a missing python3, a missing matplotlib and a directory without outputs (exit 2).
+# Arguments: -DCLI=<rmpkit> -DSOURCE_DIR=<repository> -DWORK=<scratch directory>.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+
+function(rmpkit expected_status)
+  execute_process(COMMAND ${CLI} ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL expected_status)
+    message(FATAL_ERROR "rmpkit ${ARGN}: exit status ${status}, expected ${expected_status}\n${out}\n${err}")
+  endif()
+  set(out "${out}" PARENT_SCOPE)
+  set(err "${err}" PARENT_SCOPE)
+endfunction()
+
+function(check_png file)
+  if(NOT EXISTS ${file})
+    message(FATAL_ERROR "rmpkit plot did not write ${file}")
+  endif()
+  file(SIZE ${file} size)
+  if(size LESS 8000 OR size GREATER 2000000)
+    message(FATAL_ERROR "${file}: ${size} bytes, expected 8 kB to 2 MB")
+  endif()
+  file(READ ${file} head LIMIT 24 HEX)
+  string(SUBSTRING "${head}" 0 32 signature)  # PNG signature, then the IHDR chunk's length (13) and type
+  if(NOT signature STREQUAL "89504e470d0a1a0a0000000d49484452")
+    message(FATAL_ERROR "${file}: not a PNG (first bytes ${head})")
+  endif()
+  string(SUBSTRING "${head}" 32 8 width_hex)
+  string(SUBSTRING "${head}" 40 8 height_hex)
+  math(EXPR width "0x${width_hex}")
+  math(EXPR height "0x${height_hex}")
+  if(width LESS 400 OR width GREATER 4000 OR height LESS 250 OR height GREATER 4000)
+    message(FATAL_ERROR "${file}: ${width} x ${height} pixels, expected 400..4000 x 250..4000")
+  endif()
+endfunction()
+
+# A run with task adaptation and an operator (12 s: three transitions), and one with collision avoidance.
+rmpkit(0 run ${SOURCE_DIR}/configs/inspection/free_flyer.yaml --out ${WORK}/run --set simulation.duration=12 --quiet)
+rmpkit(0 run ${SOURCE_DIR}/configs/examples/panda_obstacles.yaml --out ${WORK}/obstacles --set simulation.duration=1 --quiet)
+rmpkit(0 plot ${WORK}/run)
+foreach(name joints errors adaptation chart)
+  check_png(${WORK}/run/plots/${name}.png)
+  if(NOT out MATCHES "wrote ${WORK}/run/plots/${name}.png")
+    message(FATAL_ERROR "rmpkit plot does not list ${name}.png:\n${out}")
+  endif()
+endforeach()
+rmpkit(0 plot ${WORK}/obstacles --out ${WORK}/obstacle_plots)
+foreach(name joints errors clearance)
+  check_png(${WORK}/obstacle_plots/${name}.png)
+endforeach()
+if(EXISTS ${WORK}/obstacle_plots/adaptation.png OR EXISTS ${WORK}/obstacle_plots/chart.png)
+  message(FATAL_ERROR "rmpkit plot drew task adaptation or a chart for a run without them")
+endif()
+
+# A study of two methods over two seeds, 12 s each.
+set(inspection ${SOURCE_DIR}/configs/inspection)
+file(WRITE ${WORK}/study.yaml "study:
+  seeds: 2
+  variants:
+    - {method: ours, robot: free_flyer, config: ${inspection}/free_flyer.yaml, set: [simulation.duration=12]}
+    - {method: sota, robot: free_flyer, config: ${inspection}/free_flyer_sota.yaml, set: [simulation.duration=12]}
+")
+rmpkit(0 study ${WORK}/study.yaml --out ${WORK}/study --jobs 2)
+rmpkit(0 plot ${WORK}/study --transition 1-2)
+foreach(name study_convergence study_inputs)
+  check_png(${WORK}/study/plots/${name}.png)
+endforeach()
+rmpkit(2 plot ${WORK}/study --transition 7-8)
+if(NOT err MATCHES "no such transition; it has start-1, 1-2")
+  message(FATAL_ERROR "rmpkit plot --transition 7-8: unexpected message\n${err}")
+endif()
+
+# Bad input: not an output directory; no python3; a python3 without matplotlib (-S: no site packages).
+rmpkit(2 plot ${WORK}/study/plots)
+if(NOT err MATCHES "no log.csv: expected a run's output")
+  message(FATAL_ERROR "rmpkit plot of a directory without outputs: unexpected message\n${err}")
+endif()
+set(ENV{RMPKIT_PYTHON} ${WORK}/no-such-python3)
+rmpkit(2 plot ${WORK}/run)
+if(NOT err MATCHES "python3 is not found.*python3-matplotlib")
+  message(FATAL_ERROR "rmpkit plot without python3: unexpected message\n${err}")
+endif()
+file(WRITE ${WORK}/bare-python3 "#!/bin/sh\nexec python3 -S -I \"$@\"\n")
+file(CHMOD ${WORK}/bare-python3 PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
+set(ENV{RMPKIT_PYTHON} ${WORK}/bare-python3)
+rmpkit(2 plot ${WORK}/run)
+if(NOT err MATCHES "matplotlib is missing for .*bare-python3; install Debian's python3-matplotlib")
+  message(FATAL_ERROR "rmpkit plot without matplotlib: unexpected message\n${err}")
+endif()
+file(REMOVE_RECURSE ${WORK})
+message(STATUS "rmpkit plot wrote valid PNG figures of a run, a collision run and a study")

@@ -1,0 +1,499 @@
+#!/usr/bin/env python3
+"""PNG figures of an rmpkit run (DIR/log.csv, DIR/summary.json) or study (DIR/study.csv, DIR/runs/).
+
+Called by `rmpkit plot DIR [--out DIR] [--transition FROM-TO]`; the columns it reads are described in
+docs/config.md ("Outputs of rmpkit run"). Exit codes as rmpkit's: 0 success, 2 bad input, 1 internal failure.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+EXIT_BAD_INPUT = 2
+INSTALL_HINT = "install Debian's python3-matplotlib (apt-get install python3-matplotlib)"
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError as missing:
+    print(f"rmpkit plot: error: {missing}; {INSTALL_HINT}", file=sys.stderr)
+    sys.exit(EXIT_BAD_INPUT)
+
+
+class BadInput(Exception):
+    """A directory or file that is not an rmpkit output: exit code 2."""
+
+
+# Units of a target's goal error by the type of the task map above it (the leaf's space).
+METRE_MAPS = {"map/cylinder_chart", "map/plane_chart", "map/link_point", "map/frame_position", "map/pose",
+              "map/collision", "map/distance"}
+RADIAN_MAPS = {"map/joint_subset", "map/frame_orientation", "map/surface_orientation", "map/axis"}
+DPI = 100
+
+
+def short(path):
+    """A tree path without its /tree/ prefix, for legends."""
+    return path[len("/tree/"):] if path.startswith("/tree/") else path
+
+
+def read_log(path):
+    """log.csv as {column: numpy array}; text columns (status/) are left out."""
+    with open(path, newline="") as file:
+        rows = list(csv.reader(file))
+    if not rows or not rows[0] or rows[0][0] != "t":
+        raise BadInput(f"{path}: not an rmpkit log (the header does not start with 't')")
+    header, body = rows[0], [r for r in rows[1:] if len(r) == len(rows[0])]
+    if not body:
+        raise BadInput(f"{path}: the log has no rows")
+    columns = {}
+    for index, name in enumerate(header):
+        try:
+            columns[name] = np.array([float(r[index]) for r in body])
+        except ValueError:
+            pass
+    return columns
+
+
+def read_json(path):
+    try:
+        with open(path) as file:
+            return json.load(file)
+    except (OSError, ValueError) as error:
+        raise BadInput(f"{path}: cannot read the summary: {error}")
+
+
+def save(figure, out_dir, name, written):
+    path = os.path.join(out_dir, name)
+    figure.savefig(path, dpi=DPI)
+    plt.close(figure)
+    written.append(path)
+
+
+def legend(axes, count):
+    """A legend beside the axes, in columns if there are many entries."""
+    axes.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", ncol=1 if count <= 12 else 2,
+                frameon=False)
+
+
+def colour(index):
+    return plt.get_cmap("tab10")(index % 10)
+
+
+# ---------------------------------------------------------------------------------------------------- a run
+
+def joint_panels(log, summary):
+    """(title, y label, [(column, label, limits or None)]) for positions and velocities, by kind of coordinate."""
+    limits = summary.get("joint_limits", {})
+    q_names = [c[2:] for c in log if c.startswith("q/")]
+    v_names = [c[3:] for c in log if c.startswith("qd/")]
+    joints = [n for n in q_names if n in limits]
+    units = {"m" if limits[n]["type"] == "prismatic" else "rad" for n in joints}
+    unit = " or ".join(sorted(units)) if units else "rad"
+    vunit = " or ".join(f"{u}/s" for u in sorted(units)) if units else "rad/s"
+    panels = []
+    if joints:
+        panels.append(("Joint positions and their URDF limits (dashed)", f"q ({unit})",
+                       [(f"q/{n}", n, (limits[n]["lower"], limits[n]["upper"])) for n in joints]))
+    base_p = [n for n in q_names if n not in limits and n.rsplit("/", 1)[-1] in ("x", "y", "z")]
+    base_r = [n for n in q_names if n not in limits and n.rsplit("/", 1)[-1] in ("qw", "qx", "qy", "qz")]
+    if base_p:
+        panels.append(("Floating base position", "position (m)", [(f"q/{n}", n, None) for n in base_p]))
+    if base_r:
+        panels.append(("Floating base orientation (unit quaternion)", "component (1)",
+                       [(f"q/{n}", n, None) for n in base_r]))
+    vjoints = [n for n in v_names if n in limits]
+    if vjoints:
+        panels.append(("Joint velocities and their URDF limits ±v_max (dashed)", f"q̇ ({vunit})",
+                       [(f"qd/{n}", n, (-limits[n]["velocity"] if limits[n]["velocity"] is not None else None,
+                                        limits[n]["velocity"])) for n in vjoints]))
+    base_v = [n for n in v_names if n not in limits and n.rsplit("/", 1)[-1] in ("vx", "vy", "vz")]
+    base_w = [n for n in v_names if n not in limits and n.rsplit("/", 1)[-1] in ("wx", "wy", "wz")]
+    if base_v:
+        panels.append(("Floating base linear velocity", "velocity (m/s)", [(f"qd/{n}", n, None) for n in base_v]))
+    if base_w:
+        panels.append(("Floating base angular velocity", "angular velocity (rad/s)",
+                       [(f"qd/{n}", n, None) for n in base_w]))
+    return panels
+
+
+def plot_joints(log, summary, out_dir, written):
+    panels = joint_panels(log, summary)
+    if not panels:
+        return
+    t = log["t"]
+    figure, axes = plt.subplots(len(panels), 1, figsize=(10, 2.6 * len(panels) + 0.6), sharex=True, squeeze=False)
+    for ax, (title, ylabel, lines) in zip(axes[:, 0], panels):
+        for k, (column, label, bounds) in enumerate(lines):
+            ax.plot(t, log[column], color=colour(k), label=label, linewidth=1.2)
+            for bound in bounds or ():
+                if bound is not None and math.isfinite(bound):
+                    ax.axhline(bound, color=colour(k), linestyle="--", linewidth=0.8, alpha=0.7)
+        ax.set_title(title, fontsize="medium")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        legend(ax, len(lines))
+    axes[-1, 0].set_xlabel("time t (s)")
+    figure.suptitle(f"Joint state of {summary.get('robot', 'the robot')} ({os.path.basename(summary.get('config', ''))})")
+    figure.tight_layout()
+    save(figure, out_dir, "joints.png", written)
+
+
+def error_unit(path, summary):
+    nodes = summary.get("nodes", {})
+    if nodes.get(path, {}).get("type") == "rmp/orientation_target":
+        return "rad"
+    parent = path.rsplit("/", 1)[0]
+    if parent == "/tree":
+        return "rad or m"
+    parent_type = nodes.get(parent, {}).get("type", "")
+    if parent_type in METRE_MAPS:
+        return "m"
+    if parent_type in RADIAN_MAPS:
+        return "rad"
+    return "task units"
+
+
+def plot_errors(log, summary, out_dir, written):
+    paths = [c[len("error"):] for c in log if c.startswith("error/")]
+    if not paths:
+        return
+    by_unit = {}
+    for path in paths:
+        by_unit.setdefault(error_unit(path, summary), []).append(path)
+    targets = summary.get("targets", {})
+    t = log["t"]
+    figure, axes = plt.subplots(len(by_unit), 1, figsize=(10, 3.2 * len(by_unit) + 0.6), sharex=True, squeeze=False)
+    for ax, (unit, group) in zip(axes[:, 0], sorted(by_unit.items())):
+        for k, path in enumerate(group):
+            error = np.maximum(log["error" + path], 1e-9)
+            ax.semilogy(t, error, color=colour(k), label=short(path), linewidth=1.2)
+            tolerance = targets.get(path, {}).get("tolerance")
+            if tolerance:
+                ax.axhline(tolerance, color=colour(k), linestyle=":", linewidth=0.8)
+        ax.set_title(f"Goal error of the targets in {unit} (dotted: reach tolerance)", fontsize="medium")
+        ax.set_ylabel(f"‖x* − x‖ ({unit})")
+        ax.grid(alpha=0.3)
+        legend(ax, len(group))
+    axes[-1, 0].set_xlabel("time t (s)")
+    figure.suptitle("Target errors over time")
+    figure.tight_layout()
+    save(figure, out_dir, "errors.png", written)
+
+
+def operator_turns(log):
+    """(t, task) where the simulated operator turns to a new task, if logged."""
+    if "operator/task" not in log:
+        return []
+    task, t = log["operator/task"], log["t"]
+    return [(t[i], int(task[i])) for i in range(len(task)) if task[i] >= 0 and (i == 0 or task[i] != task[i - 1])]
+
+
+def input_labels(summary, dim):
+    labels = summary.get("input_space") or []
+    return [f"u[{i}]: {short(labels[i])}" if i < len(labels) else f"u[{i}]" for i in range(dim)]
+
+
+def mark_turns(ax, turns, label):
+    for k, (time, task) in enumerate(turns):
+        ax.axvline(time, color="0.5", linewidth=0.7, linestyle="--")
+        if label:
+            ax.annotate(f"→{task}", (time, 1.0), xycoords=("data", "axes fraction"), fontsize="x-small",
+                        xytext=(2, -10), textcoords="offset points", color="0.35")
+
+
+def plot_adaptation(log, summary, out_dir, written):
+    nodes = summary.get("nodes", {})
+    policies = [c[1:] for c in log if c.startswith("P/")]
+    if not policies:  # another adapter: the mission leaves' weights alone
+        policies = [p for p, n in nodes.items() if n.get("mission") and n.get("kind") == "leaf" and "weight" + p in log]
+    if not policies or not any(c.startswith("u/") for c in log):
+        return
+    groups = {}
+    for path in policies:
+        index = int(log["group" + path][-1]) if "group" + path in log else -1
+        groups.setdefault(index, []).append(path)
+    names = {}
+    for index, paths in groups.items():
+        given = {nodes.get(p, {}).get("group", "") for p in paths}
+        names[index] = given.pop() if len(given) == 1 and "" not in given else (
+            "all mission policies" if index < 0 else f"group {index}")
+    ordered = sorted(groups.items())
+    has_p = any("P" + p in log for p in policies)
+    rows = len(ordered) * (2 if has_p else 1) + 1
+    t = log["t"]
+    turns = operator_turns(log)
+    figure, axes = plt.subplots(rows, 1, figsize=(10, 2.0 * rows + 0.8), sharex=True, squeeze=False)
+    row = 0
+    for index, paths in ordered:
+        channels = [("weight", f"α_i, {names[index]}", "weight α (1)")]
+        if has_p:
+            channels.append(("P", f"P_i, {names[index]}", "likelihood P (1)"))
+        for prefix, title, ylabel in channels:
+            ax = axes[row, 0]
+            for k, path in enumerate(paths):
+                if prefix + path in log:
+                    ax.plot(t, log[prefix + path], color=colour(k), label=short(path), linewidth=1.2)
+            mark_turns(ax, turns, row == 0)
+            ax.set_title(title, fontsize="medium")
+            ax.set_ylabel(ylabel)
+            ax.set_ylim(-0.05, 1.05)
+            ax.grid(alpha=0.3)
+            legend(ax, len(paths))
+            row += 1
+    ax = axes[row, 0]
+    u_columns = sorted((c for c in log if c.startswith("u/")), key=lambda c: int(c[2:]))
+    for k, (column, label) in enumerate(zip(u_columns, input_labels(summary, len(u_columns)))):
+        ax.plot(t, log[column], color=colour(k), label=label, linewidth=1.0)
+    mark_turns(ax, turns, False)
+    ax.set_title("Operator's input u_H (dashed: the operator turns to a task)", fontsize="medium")
+    ax.set_ylabel("u_H (1 = full push)")
+    ax.set_xlabel("time t (s)")
+    ax.grid(alpha=0.3)
+    legend(ax, len(u_columns))
+    figure.suptitle("Task adaptation: weights and likelihoods of the mission policies, with the operator's input")
+    figure.tight_layout()
+    save(figure, out_dir, "adaptation.png", written)
+
+
+def chart_maps(log, summary):
+    """Task maps with logged coordinates (x/<path>[i]) and targets with goals below them: {path: (dims, targets)}."""
+    coordinates = {}
+    for column in log:
+        if column.startswith("x/") and column.endswith("]") and "[" in column:
+            path, index = column[1:].rsplit("[", 1)
+            coordinates.setdefault(path, []).append(int(index[:-1]))
+    charts = {}
+    for path, dims in coordinates.items():
+        goals = {p: target["goal"] for p, target in summary.get("targets", {}).items()
+                 if p.rsplit("/", 1)[0] == path and len(target.get("goal") or []) > max(dims)}
+        if len(dims) >= 2 and goals:
+            charts[path] = (sorted(dims), goals)
+    return charts
+
+
+def plot_chart(log, summary, out_dir, written):
+    charts = chart_maps(log, summary)
+    if not charts:
+        return
+    nodes = summary.get("nodes", {})
+    figure, axes = plt.subplots(1, len(charts), figsize=(7.5 * len(charts), 5.5), squeeze=False)
+    for ax, (path, (dims, goals)) in zip(axes[0, :], sorted(charts.items())):
+        a, b = dims[0], dims[1]
+        x, y = log[f"x{path}[{a}]"], log[f"x{path}[{b}]"]
+        ax.plot(x, y, color="0.25", linewidth=1.2, label="tool path")
+        ax.plot(x[0], y[0], "o", color="tab:green", label="start")
+        ax.plot(x[-1], y[-1], "s", color="tab:red", label="end")
+        targets = summary.get("targets", {})
+        for k, (target, goal) in enumerate(sorted(goals.items())):
+            ax.plot(goal[a], goal[b], "*", markersize=13, color=colour(k), label=f"{short(target)} goal")
+            tolerance = targets[target].get("tolerance") or 0.0
+            if tolerance > 0:
+                ax.add_patch(plt.Circle((goal[a], goal[b]), max(tolerance, 0.02), fill=False, color=colour(k)))
+            ax.annotate(target.rsplit("/", 1)[-1], (goal[a], goal[b]), xytext=(6, 6), textcoords="offset points",
+                        fontsize="small")
+        kind = nodes.get(path, {}).get("type", "task map")
+        unit = "m" if kind in METRE_MAPS else "task units"
+        ax.set_xlabel(f"{short(path)}[{a}] ({unit})")
+        ax.set_ylabel(f"{short(path)}[{b}] ({unit})")
+        ax.set_title(f"Tool path on the chart {path} ({kind}) with the targets' goals", fontsize="medium")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+        legend(ax, len(goals) + 3)
+    figure.tight_layout()
+    save(figure, out_dir, "chart.png", written)
+
+
+def plot_clearance(log, summary, out_dir, written):
+    if "metric/min_clearance_m" not in log:
+        return
+    t, clearance = log["t"], log["metric/min_clearance_m"]
+    figure, ax = plt.subplots(figsize=(10, 4))
+    ax.plot(t, clearance, color="tab:blue", label="minimum clearance over the checked pairs")
+    ax.axhline(0.0, color="tab:red", linewidth=1.0, label="contact (0 m)")
+    smallest = summary.get("min_clearance_m")
+    if smallest is not None and np.isfinite(clearance).any():
+        k = int(np.nanargmin(clearance))
+        pair = " ~ ".join(summary.get("closest_pair", []))
+        ax.plot(t[k], clearance[k], "v", color="tab:orange", label=f"run minimum {smallest:.3f} m ({pair})")
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel("signed distance (m)")
+    ax.set_title("Minimum clearance over time (collision avoidance)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize="small")
+    figure.tight_layout()
+    save(figure, out_dir, "clearance.png", written)
+
+
+def plot_run(run_dir, out_dir):
+    log_path, summary_path = os.path.join(run_dir, "log.csv"), os.path.join(run_dir, "summary.json")
+    for path in (log_path, summary_path):
+        if not os.path.isfile(path):
+            raise BadInput(f"{run_dir}: no {os.path.basename(path)}: expected a run's output (rmpkit run FILE --out "
+                           "DIR) or a study's (study.csv)")
+    log, summary = read_log(log_path), read_json(summary_path)
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    for plot in (plot_joints, plot_errors, plot_adaptation, plot_chart, plot_clearance):
+        plot(log, summary, out_dir, written)
+    return written
+
+
+# -------------------------------------------------------------------------------------------------- a study
+
+def read_study(path):
+    with open(path, newline="") as file:
+        rows = list(csv.DictReader(file))
+    needed = {"method", "seed", "from", "to", "t_conv_pos_s", "t_conv_rot_s"}
+    if not rows or not needed <= set(rows[0]):
+        raise BadInput(f"{path}: not a study table (needs the columns {', '.join(sorted(needed))})")
+    return rows
+
+
+def transition_name(row):
+    return f"{row['from']} → {row['to']}"
+
+
+def unique(values):
+    return list(dict.fromkeys(values))
+
+
+def plot_study_convergence(rows, out_dir, written):
+    methods = unique(r["method"] for r in rows)
+    transitions = unique(transition_name(r) for r in rows)
+    seeds = len(unique((r["method"], r["seed"]) for r in rows)) // max(1, len(methods))
+    figure, axes = plt.subplots(2, 1, figsize=(max(9.0, 0.32 * len(transitions) * len(methods) + 2.5), 7.5),
+                                sharex=True)
+    width = 0.8 / len(methods)
+    for ax, (column, part) in zip(axes, (("t_conv_pos_s", "position"), ("t_conv_rot_s", "rotation"))):
+        for m, method in enumerate(methods):
+            data, positions = [], []
+            for k, transition in enumerate(transitions):
+                values = [float(r[column]) for r in rows
+                          if r["method"] == method and transition_name(r) == transition and r[column] not in ("", None)]
+                data.append(values if values else [float("nan")])
+                positions.append(k + (m - (len(methods) - 1) / 2) * width)
+            boxes = ax.boxplot(data, positions=positions, widths=width * 0.85, patch_artist=True, manage_ticks=False,
+                               flierprops={"markersize": 3})
+            for box in boxes["boxes"]:
+                box.set_facecolor(colour(m))
+                box.set_alpha(0.7)
+            ax.plot([], [], "s", color=colour(m), alpha=0.7, label=method)
+        ax.set_ylabel(f"t_conv {part} (s)")
+        ax.set_title(f"Convergence time of the {part} part (missing: never converged)", fontsize="medium")
+        ax.grid(alpha=0.3, axis="y")
+        legend(ax, len(methods))
+    axes[-1].set_xticks(range(len(transitions)))
+    axes[-1].set_xticklabels(transitions)
+    axes[-1].set_xlabel("transition (task → task)")
+    figure.suptitle(f"Convergence time per method and transition ({seeds} seeds)")
+    figure.tight_layout()
+    save(figure, out_dir, "study_convergence.png", written)
+
+
+def transition_window(log, source, target):
+    """Rows of the first stretch in which the operator works on `target` right after `source` (None: the start)."""
+    if "operator/task" not in log:
+        return None
+    task = log["operator/task"]
+    start = next((i for i in range(len(task)) if task[i] == target and
+                  (i > 0 and task[i - 1] == source if source is not None else i == 0 or task[i - 1] != target)), None)
+    if start is None:
+        return None
+    end = start
+    while end < len(task) and task[end] == target:
+        end += 1
+    return slice(start, end)
+
+
+def plot_study_inputs(study_dir, rows, transition, out_dir, written):
+    runs_dir = os.path.join(study_dir, "runs")
+    if not os.path.isdir(runs_dir):
+        return
+    transitions = unique((r["from"], r["to"]) for r in rows)
+    if transition:
+        wanted = tuple(transition.split("-", 1)) if "-" in transition else None
+        if wanted not in transitions:
+            names = ", ".join(f"{a}-{b}" for a, b in transitions)
+            raise BadInput(f"--transition '{transition}': the study has no such transition; it has {names}")
+    else:  # the paper's hard transition along the curved surface if there, else the second (the first starts at rest)
+        wanted = ("2", "3") if ("2", "3") in transitions else transitions[min(1, len(transitions) - 1)]
+    source = None if wanted[0] in ("", "start") else int(wanted[0])
+    target = int(wanted[1])
+    methods = unique(r["method"] for r in rows)
+    figure, axes = plt.subplots(1, len(methods), figsize=(3.6 * len(methods) + 0.5, 4.4), squeeze=False)
+    for m, (ax, method) in enumerate(zip(axes[0, :], methods)):
+        labels, runs = None, 0
+        for row in rows:
+            if row["method"] != method or (row["from"], row["to"]) != wanted:
+                continue
+            run = os.path.join(runs_dir, f"{method}-{row.get('robot', '')}-{row['seed']}")
+            if not os.path.isfile(os.path.join(run, "log.csv")):
+                continue
+            log = read_log(os.path.join(run, "log.csv"))
+            window = transition_window(log, source, target)
+            if window is None or "u/1" not in log:
+                continue
+            u0, u1 = log["u/0"][window], log["u/1"][window]
+            pushing = np.hypot(u0, u1) > 1e-6
+            ax.plot(u0[pushing], u1[pushing], ".", markersize=2, alpha=0.35, color=colour(m))
+            if labels is None and os.path.isfile(os.path.join(run, "summary.json")):
+                labels = input_labels(read_json(os.path.join(run, "summary.json")), 2)
+            runs += 1
+        circle = np.linspace(0, 2 * np.pi, 200)
+        ax.plot(np.cos(circle), np.sin(circle), color="0.6", linewidth=0.8)
+        ax.axhline(0, color="0.8", linewidth=0.6)
+        ax.axvline(0, color="0.8", linewidth=0.6)
+        ax.set_xlim(-1.15, 1.15)
+        ax.set_ylim(-1.15, 1.15)
+        ax.set_aspect("equal")
+        labels = labels or ["u[0]", "u[1]"]
+        ax.set_xlabel(f"{labels[0]} (1 = full push)", fontsize="small")
+        ax.set_ylabel(f"{labels[1]} (1 = full push)", fontsize="small")
+        ax.set_title(f"{method} ({runs} runs)", fontsize="medium")
+        ax.plot([], [], ".", color=colour(m), label="input samples")
+        ax.plot([], [], color="0.6", label="full push")
+        ax.legend(fontsize="x-small", loc="lower right")
+    figure.suptitle(f"Operator's input directions per method, transition {wanted[0]} → {wanted[1]} "
+                    "(first two coordinates of H)")
+    figure.tight_layout()
+    save(figure, out_dir, "study_inputs.png", written)
+
+
+def plot_study(study_dir, out_dir, transition):
+    rows = read_study(os.path.join(study_dir, "study.csv"))
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    plot_study_convergence(rows, out_dir, written)
+    plot_study_inputs(study_dir, rows, transition, out_dir, written)
+    return written
+
+
+def main():
+    parser = argparse.ArgumentParser(prog="rmpkit plot", description=__doc__.splitlines()[0])
+    parser.add_argument("dir", help="a run's output directory, or a study's")
+    parser.add_argument("--out", help="where the PNG files go (default DIR/plots)")
+    parser.add_argument("--transition", help="a study's transition for the input figure, FROM-TO (e.g. 2-3)")
+    args = parser.parse_args()
+    out_dir = args.out or os.path.join(args.dir, "plots")
+    try:
+        if os.path.isfile(os.path.join(args.dir, "study.csv")):
+            written = plot_study(args.dir, out_dir, args.transition)
+        else:
+            if args.transition:
+                raise BadInput("--transition is for a study's directory (study.csv)")
+            written = plot_run(args.dir, out_dir)
+    except BadInput as error:
+        print(f"rmpkit plot: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
