@@ -8,6 +8,7 @@ packages=(
   libfcl-dev libccd-dev liboctomap-dev
   liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev libtinyxml-dev
   catch2 libbenchmark-dev
+  python3-matplotlib     # rmpkit plot: the figures of runs and studies (tools/rmpkit_plot.py)
   liborocos-kdl-dev      # tests only: an independent kinematics oracle
 )
 
