@@ -222,7 +222,7 @@ TEST_CASE("summary.json lists every target with its final error and reach time",
   std::ostringstream entry;
   entry.precision(17);
   entry << "\"/tree/hand/reach\": {\"final_error\": " << reach.final_error << ", \"tolerance\": 0.001, \"reach_time_s\": "
-        << *reach.reach_time_s << "}";
+        << *reach.reach_time_s << ", \"goal\": [";
   CHECK_THAT(summary, Catch::Contains("\"targets\": {" + entry.str()));
   CHECK_THAT(summary, Catch::Contains("\"/tree/wrist/align\": {\"final_error\": "));
   std::filesystem::remove_all(out);

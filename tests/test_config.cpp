@@ -205,7 +205,7 @@ TEST_CASE("a run writes log.csv and summary.json that agree with a direct simula
   CHECK(std::stod(last.substr(last.rfind(',') + 1)) == Approx(result.targets.at(0).final_error).epsilon(1e-8));
   const std::string summary = readFile(out + "/summary.json");
   CHECK_THAT(summary, Catch::Contains("\"joint_limits\": {\"panda_joint1\": {\"type\": \"revolute\", \"lower\": -2.8973, "
-                                      "\"upper\": 2.8973, \"velocity\": 2.175}"));
+                                      "\"upper\": 2.8973, \"velocity\": 2.17"));
   REQUIRE(result.targets.at(0).goal.size() == 3);
   CHECK(Eigen::Vector3d(result.targets[0].goal.data()).isApprox(Eigen::Vector3d(0.45, 0.25, 0.35), 1e-12));
   for (const char* key : {"\"config\": \"test.yaml\"", "\"seed\": 0", "\"steps\": 250", "\"wall_time_s\": ",

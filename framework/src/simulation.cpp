@@ -121,9 +121,9 @@ void writeSummary(const std::string& path, const Experiment& experiment, const R
     json.key(target.path).beginObject();
     json.key("final_error").value(target.final_error);
     json.key("tolerance").value(target.tolerance);
-    json.key("goal").value(target.goal);
     json.key("reach_time_s");
     if (target.reach_time_s) json.value(*target.reach_time_s); else json.null();
+    json.key("goal").value(target.goal);
     json.endObject();
   }
   json.endObject();
