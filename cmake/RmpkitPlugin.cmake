@@ -31,6 +31,7 @@ function(rmpkit_add_plugin NAME)
     add_executable(test_${NAME} ${PLUGIN_TESTS})
     target_link_libraries(test_${NAME} PRIVATE rmpkit_test_support rmpkit_test_main)
     add_dependencies(test_${NAME} ${target})
-    catch_discover_tests(test_${NAME} TEST_PREFIX "${NAME}: ")
+    # --warn NoTests: an entry that matches no test case fails (see tests/CMakeLists.txt).
+    catch_discover_tests(test_${NAME} TEST_PREFIX "${NAME}: " EXTRA_ARGS --warn NoTests)
   endif()
 endfunction()

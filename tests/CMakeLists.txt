@@ -46,7 +46,9 @@ add_subdirectory(plugins)
 # The tests load the test plugins (and the in-tree ones, see the top-level CMakeLists.txt): build them first.
 add_dependencies(rmpkit_tests rmpkit_plugin_test_kinds rmpkit_plugin_abi_mismatch rmpkit_plugin_duplicate_id
   rmpkit_plugin_missing_manifest rmpkit_plugin_not_a_plugin)
-catch_discover_tests(rmpkit_tests TEST_PREFIX "core: ")
+# --warn NoTests: a ctest entry that matches no test case fails instead of passing with "No tests ran" (CMake
+# splits a test name at ';' into entries that match nothing, so such a test never ran).
+catch_discover_tests(rmpkit_tests TEST_PREFIX "core: " EXTRA_ARGS --warn NoTests)
 
 # After `cmake --install`, the installed CLI finds the installed plugins with no environment variable.
 add_test(NAME "install: the installed rmpkit finds its plugins"
@@ -62,4 +64,4 @@ add_test(NAME "plot: rmpkit plot writes valid PNG figures of runs and studies"
 add_executable(rmpkit_conformance conformance/test_conformance.cpp)
 target_link_libraries(rmpkit_conformance PRIVATE rmpkit_test_main rmpkit_test_support yaml-cpp)
 add_dependencies(rmpkit_conformance rmpkit_plugins)
-catch_discover_tests(rmpkit_conformance TEST_PREFIX "conformance: ")
+catch_discover_tests(rmpkit_conformance TEST_PREFIX "conformance: " EXTRA_ARGS --warn NoTests)

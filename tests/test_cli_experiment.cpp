@@ -50,7 +50,7 @@ TEST_CASE("rmpkit describe shows the tree as built", "[cli]") {
   CHECK_THAT(run.out, Catch::Contains("simulation: 3 s at dt 0.001 s (3000 steps), semi_implicit_euler, curvature terms on"));
 }
 
-TEST_CASE("rmpkit run writes its outputs and reports; a failed run exits 1 and still writes", "[cli][run]") {
+TEST_CASE("rmpkit run writes its outputs and reports, and a failed run exits 1 and still writes", "[cli][run]") {
   const auto out = std::filesystem::temp_directory_path() / ("rmpkit_cli_run_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
   const Run run = runCli("run " + kExample + " --out " + out.string() + " --set simulation.duration=0.2 --seed 5");
@@ -66,8 +66,11 @@ TEST_CASE("rmpkit run writes its outputs and reports; a failed run exits 1 and s
   CHECK(quiet.exit_code == 0);
   CHECK(quiet.out.empty());
 
+  // A state that leaves the doubles: joint 1 starts next to the largest double and moves on. (A leaf that
+  // overflows, e.g. k_p = 1e308, does not do it: it is left out of its steps and counted, and the run goes on.)
   const Run failing = runCli("run " + kExample + " --out " + out.string() +
-                             " --set simulation.duration=0.2 --set tree.hand.reach.params.k_p=1e308 --quiet");
+                             " --set simulation.duration=0.2 --set 'robot.q0=[1.79e308, -0.785398, 0, -2.356194, 0, "
+                             "1.570796, 0.785398]' --set 'robot.qd0=[1e308, 0, 0, 0, 0, 0, 0]' --quiet");
   CHECK(failing.exit_code == 1);
   CHECK_THAT(failing.err, Catch::StartsWith("rmpkit run: error: the run failed (non_finite_state) at t = "));
   std::ifstream failed_summary(out / "summary.json");

@@ -214,7 +214,7 @@ TEST_CASE("a run writes log.csv and summary.json that agree with a direct simula
   std::filesystem::remove_all(out);
 }
 
-TEST_CASE("a leaf that turns NaN is left out, counted by path; max_faults makes the run fail", "[config][run]") {
+TEST_CASE("a leaf that turns NaN is left out, counted by path, and max_faults makes the run fail", "[config][run]") {
   const std::string plugins = std::string("plugins: [") + RMPKIT_TEST_PLUGIN_DIR + "]\n";
   std::string yaml = reachConfig(plugins);
   yaml.replace(yaml.find("  joints:"), 0, "  broken: {type: test/nan_after, params: {after: 0.1}}\n");

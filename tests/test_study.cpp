@@ -99,7 +99,7 @@ TEST_CASE("a study gives the same rows with one job or two, and its shards merge
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("study.csv: empty cells where a time was never reached; bad files are named", "[study]") {
+TEST_CASE("study.csv: empty cells where a time was never reached, and bad files are named", "[study]") {
   StudyRow row;
   row.method = "ours";
   row.robot = "arm";

@@ -329,7 +329,7 @@ TEST_CASE("map/collision in an overlap: finite rows whose pullback pushes the bo
   }
 }
 
-TEST_CASE("map/collision evaluates without allocating (exact pairs; FCL pairs measured)", "[collision]") {
+TEST_CASE("map/collision evaluates without allocating (exact pairs, FCL pairs measured)", "[collision]") {
   const auto robot = test::loadRobot("panda/panda.urdf");
   World world;
   for (int k = 0; k < 6; ++k)

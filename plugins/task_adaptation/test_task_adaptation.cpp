@@ -116,7 +116,7 @@ TEST_CASE("the paper's 2-D example: a desired direction closer to policy 1 raise
   CHECK(loop.alpha("/tree/heading/turn") == Approx(1.0));
 }
 
-TEST_CASE("conflict groups: same coordinates of H together, others apart; the YAML attribute overrides", "[task_adaptation]") {
+TEST_CASE("conflict groups: same coordinates of H together, others apart, and the YAML attribute overrides", "[task_adaptation]") {
   Loop loop(twoTargets("{}", ""));
   REQUIRE(loop.step());
   const auto names = loop.experiment.adapter->channelNames(loop.workspace.get());
