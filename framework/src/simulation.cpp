@@ -149,6 +149,11 @@ void writeSummary(const std::string& path, const Experiment& experiment, const R
     json.key("mission").value(node.initial.mission);
     json.key("final_weight").value(data.weight(static_cast<NodeId>(i)));
     if (!node.initial.group.empty()) json.key("group").value(node.initial.group);
+    // The names of a task map's coordinates, if it names them (a surface chart: arc, height), for plots.
+    if (node.kind == TreeNode::Kind::TaskMap) {
+      const std::vector<std::string> names = node.map->coordinateNames();
+      if (static_cast<int>(names.size()) == node.dim) json.key("coordinates").value(names);
+    }
     json.endObject();
   }
   json.endObject();

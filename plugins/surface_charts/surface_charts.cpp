@@ -247,9 +247,12 @@ class ChartMap : public SurfacePointMap {
   /// names: the surface's three coordinates, in chart order.
   ChartMap(const rmpkit::PluginContext& context, const Surface& surface, const std::vector<std::string>& names)
       : SurfacePointMap(context, Eigen::Matrix3d::Identity(), surface),
-        selected_(readCoordinates(context.params, names)) {}
+        selected_(readCoordinates(context.params, names)) {
+    for (int k : selected_) names_.push_back(names[static_cast<std::size_t>(k)]);
+  }
 
   int outputDim() const override { return static_cast<int>(selected_.size()); }
+  std::vector<std::string> coordinateNames() const override { return names_; }
 
   bool evaluate(const rmpkit::TaskMapInput& in, rmpkit::TaskMapOutput& out, rmpkit::Workspace* workspace) const override {
     rmpkit::RelativeFrameState state;
@@ -270,6 +273,7 @@ class ChartMap : public SurfacePointMap {
 
  private:
   std::vector<int> selected_;
+  std::vector<std::string> names_;  // the selected coordinates' names, in output order
 };
 
 /// Default of "coordinates": every coordinate in chart order.

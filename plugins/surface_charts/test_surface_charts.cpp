@@ -100,6 +100,11 @@ TEST_CASE("map/cylinder_chart: arc R theta, height z and distance rho - R of a p
   const Eigen::VectorXd height = at(", coordinates: [height]");
   REQUIRE(height.size() == 1);
   CHECK(std::abs(height[0] - 1.3) < 1e-12);
+  // The maps name their coordinates in output order (summary.json's nodes[path].coordinates, for plots).
+  CHECK(make("map/cylinder_chart", "{" + cylinder + "}", robot)->coordinateNames() ==
+        std::vector<std::string>{"arc", "height", "distance"});
+  CHECK(make("map/cylinder_chart", "{" + cylinder + ", coordinates: [distance, arc]}", robot)->coordinateNames() ==
+        std::vector<std::string>{"distance", "arc"});
   // The Panda's hand, against atan2 and hypot of its position.
   const auto panda = test::loadRobot(kPanda);
   const auto map = make("map/cylinder_chart", "{link: panda_hand_tcp, offset: [0, 0, 0.02], center: [0.3, -0.2], "

@@ -26,7 +26,7 @@
 namespace rmpkit {
 
 /// Version of the plugin binary interface; a library built against another version is refused.
-constexpr int kPluginAbiVersion = 4;
+constexpr int kPluginAbiVersion = 5;
 
 class RmpTree;
 class TreeData;

@@ -89,6 +89,9 @@ class TaskMap {
   virtual int stepMetrics(const Workspace* /*workspace*/, StepMetric* /*out*/, int /*capacity*/) const { return 0; }
   /// Extra lines for `rmpkit describe` (e.g. which collision pairs are checked); empty by default.
   virtual std::vector<std::string> describe() const { return {}; }
+  /// Names of X's coordinates, one per output dimension (a surface chart: {"arc", "height"}), for summary.json and
+  /// plots; empty (the default) if the map does not name them.
+  virtual std::vector<std::string> coordinateNames() const { return {}; }
 };
 
 /// What a leaf policy reads in one step.

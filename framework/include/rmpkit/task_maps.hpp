@@ -92,6 +92,7 @@ class LinkPointMap : public RelativeFrameMap {
   LinkPointMap(const RobotModel& robot, int link, const Eigen::Vector3d& offset, int reference);
   int outputDim() const override { return 3; }
   bool evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspace* workspace) const override;
+  std::vector<std::string> coordinateNames() const override { return {"x", "y", "z"}; }
 };
 
 }  // namespace rmpkit
