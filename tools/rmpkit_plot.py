@@ -34,11 +34,34 @@ METRE_MAPS = {"map/cylinder_chart", "map/plane_chart", "map/link_point", "map/fr
               "map/collision", "map/distance"}
 RADIAN_MAPS = {"map/joint_subset", "map/frame_orientation", "map/surface_orientation", "map/axis"}
 DPI = 100
+# Symbols of named task-map coordinates (summary.json's nodes[path].coordinates): (symbol, what it is). The
+# unrolled cylinder chart is (v_S, z_W): the arc length on the surface and the height in the world.
+COORDINATE_SYMBOLS = {
+    ("map/cylinder_chart", "arc"): ("v_S", "arc length on the surface"),
+    ("map/cylinder_chart", "height"): ("z_W", "height"),
+    ("map/cylinder_chart", "distance"): ("d", "distance from the surface"),
+    ("map/plane_chart", "u"): ("u", "along u"),
+    ("map/plane_chart", "v"): ("v", "along v"),
+    ("map/plane_chart", "distance"): ("d", "distance from the plane"),
+}
 
 
 def short(path):
     """A tree path without its /tree/ prefix, for legends."""
     return path[len("/tree/"):] if path.startswith("/tree/") else path
+
+
+def coordinate(summary, path, index):
+    """(short name, long name) of coordinate `index` of task map `path`: 'v_S' and 'v_S: arc length on the surface'
+    for a cylinder chart's arc; the map's own name for it ('tool x'), or 'chart[0]' if the map names none."""
+    node = summary.get("nodes", {}).get(path, {})
+    names = node.get("coordinates") or []
+    if index >= len(names):
+        return f"{short(path)}[{index}]", f"{short(path)}[{index}]"
+    symbol = COORDINATE_SYMBOLS.get((node.get("type"), names[index]))
+    if symbol:
+        return symbol[0], f"{symbol[0]}: {symbol[1]}"
+    return f"{short(path)} {names[index]}", f"{short(path)} {names[index]}"
 
 
 def read_log(path):
@@ -133,10 +156,12 @@ def plot_joints(log, summary, out_dir, written):
             for bound in bounds or ():
                 if bound is not None and math.isfinite(bound):
                     ax.axhline(bound, color=colour(k), linestyle="--", linewidth=0.8, alpha=0.7)
+        if any(bounds for _, _, bounds in lines):
+            ax.plot([], [], color="0.4", linestyle="--", linewidth=0.8, label="URDF limit (joint's colour)")
         ax.set_title(title, fontsize="medium")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
-        legend(ax, len(lines))
+        legend(ax, len(lines) + 1)
     axes[-1, 0].set_xlabel("time t (s)")
     figure.suptitle(f"Joint state of {summary.get('robot', 'the robot')} ({os.path.basename(summary.get('config', ''))})")
     figure.tight_layout()
@@ -194,8 +219,13 @@ def operator_turns(log):
 
 
 def input_labels(summary, dim):
-    labels = summary.get("input_space") or []
-    return [f"u[{i}]: {short(labels[i])}" if i < len(labels) else f"u[{i}]" for i in range(dim)]
+    """'u[0]: v_S', ... from the input space's coordinates ('/tree/chart[0]') and the maps' coordinate names."""
+    labels = []
+    for i, label in enumerate((summary.get("input_space") or [])[:dim]):
+        path, _, index = label.rpartition("[")
+        labels.append(f"u[{i}]: {coordinate(summary, path, int(index[:-1]))[0]}" if path and index[:-1].isdigit()
+                      else f"u[{i}]: {short(label)}")
+    return labels + [f"u[{i}]" for i in range(len(labels), dim)]
 
 
 def mark_turns(ax, turns, label):
@@ -206,56 +236,83 @@ def mark_turns(ax, turns, label):
                         xytext=(2, -10), textcoords="offset points", color="0.35")
 
 
+def mission_groups(log, summary, policies):
+    """[(name, [paths])]: by the adapter's logged conflict group (group/<path>, task adaptation), else by the YAML's
+    group attribute, else one group of all mission policies."""
+    nodes = summary.get("nodes", {})
+    if all("group" + p in log for p in policies):
+        by_index = {}
+        for path in policies:
+            by_index.setdefault(int(log["group" + path][-1]), []).append(path)
+        groups = []
+        for index, paths in sorted(by_index.items()):
+            given = {nodes.get(p, {}).get("group", "") for p in paths}
+            groups.append((given.pop() if len(given) == 1 and "" not in given else f"group {index}", paths))
+        return groups
+    by_name = {}
+    for path in policies:
+        by_name.setdefault(nodes.get(path, {}).get("group", ""), []).append(path)
+    if len(by_name) == 1 and "" in by_name:
+        return [("all mission policies", policies)]
+    return [(name or "no group", paths) for name, paths in by_name.items()]
+
+
 def plot_adaptation(log, summary, out_dir, written):
     nodes = summary.get("nodes", {})
     policies = [c[1:] for c in log if c.startswith("P/")]
-    if not policies:  # another adapter: the mission leaves' weights alone
+    if not policies:  # another adapter, or none: the mission leaves' weights
         policies = [p for p, n in nodes.items() if n.get("mission") and n.get("kind") == "leaf" and "weight" + p in log]
     if not policies or not any(c.startswith("u/") for c in log):
         return
-    groups = {}
-    for path in policies:
-        index = int(log["group" + path][-1]) if "group" + path in log else -1
-        groups.setdefault(index, []).append(path)
-    names = {}
-    for index, paths in groups.items():
-        given = {nodes.get(p, {}).get("group", "") for p in paths}
-        names[index] = given.pop() if len(given) == 1 and "" not in given else (
-            "all mission policies" if index < 0 else f"group {index}")
-    ordered = sorted(groups.items())
+    groups = mission_groups(log, summary, policies)
     has_p = any("P" + p in log for p in policies)
-    rows = len(ordered) * (2 if has_p else 1) + 1
+    # Sota (adapter/ds_belief) logs a belief per task, b/<task index>, and b/null, instead of likelihoods.
+    beliefs = sorted((c for c in log if c.startswith("b/") and c[2:].isdigit()), key=lambda c: int(c[2:]))
+    rows = len(groups) * (2 if has_p else 1) + (1 if beliefs else 0) + 1
     t = log["t"]
     turns = operator_turns(log)
     figure, axes = plt.subplots(rows, 1, figsize=(10, 2.0 * rows + 0.8), sharex=True, squeeze=False)
-    row = 0
-    for index, paths in ordered:
-        channels = [("weight", f"α_i, {names[index]}", "weight α (1)")]
+    panels = []  # (title, y label, [(column, label, style)])
+    for name, paths in groups:
+        panels.append((f"α_i, {name}", "weight α (1)", [("weight" + p, short(p), "-") for p in paths]))
         if has_p:
-            channels.append(("P", f"P_i, {names[index]}", "likelihood P (1)"))
-        for prefix, title, ylabel in channels:
-            ax = axes[row, 0]
-            for k, path in enumerate(paths):
-                if prefix + path in log:
-                    ax.plot(t, log[prefix + path], color=colour(k), label=short(path), linewidth=1.2)
-            mark_turns(ax, turns, row == 0)
-            ax.set_title(title, fontsize="medium")
-            ax.set_ylabel(ylabel)
-            ax.set_ylim(-0.05, 1.05)
-            ax.grid(alpha=0.3)
-            legend(ax, len(paths))
-            row += 1
-    ax = axes[row, 0]
+            panels.append((f"P_i, {name}", "likelihood P (1)", [("P" + p, short(p), "-") for p in paths]))
+    if beliefs:
+        lines = [(c, f"task {c[2:]}", "-") for c in beliefs]
+        if "b/null" in log:
+            lines.append(("b/null", "null task", ":"))
+        panels.append(("b_k, belief in task k (adapter/ds_belief; it sets the weights α of task k's policies)",
+                       "belief b (1)", lines))
+    for row, (title, ylabel, lines) in enumerate(panels):
+        ax = axes[row, 0]
+        for k, (column, label, style) in enumerate(lines):
+            if column in log:
+                ax.plot(t, log[column], color="0.2" if style == ":" else colour(k), linestyle=style, label=label,
+                        linewidth=1.2)
+        mark_turns(ax, turns, row == 0)
+        ax.set_title(title, fontsize="medium")
+        ax.set_ylabel(ylabel)
+        ax.set_ylim(-0.05, 1.05)
+        ax.grid(alpha=0.3)
+        legend(ax, len(lines))
+    ax = axes[len(panels), 0]
     u_columns = sorted((c for c in log if c.startswith("u/")), key=lambda c: int(c[2:]))
     for k, (column, label) in enumerate(zip(u_columns, input_labels(summary, len(u_columns)))):
         ax.plot(t, log[column], color=colour(k), label=label, linewidth=1.0)
     mark_turns(ax, turns, False)
-    ax.set_title("Operator's input u_H (dashed: the operator turns to a task)", fontsize="medium")
+    ax.set_title("Operator's input u_H" + (" (dashed: the operator turns to a task)" if turns else ""),
+                 fontsize="medium")
     ax.set_ylabel("u_H (1 = full push)")
     ax.set_xlabel("time t (s)")
     ax.grid(alpha=0.3)
     legend(ax, len(u_columns))
-    figure.suptitle("Task adaptation: weights and likelihoods of the mission policies, with the operator's input")
+    if has_p:
+        what = "Task adaptation: weights α and likelihoods P of the mission policies"
+    elif beliefs:
+        what = "Sota (adapter/ds_belief): weights α of the mission policies and beliefs b of the tasks"
+    else:
+        what = "Weights α of the mission policies"
+    figure.suptitle(what + ", with the operator's input")
     figure.tight_layout()
     save(figure, out_dir, "adaptation.png", written)
 
@@ -285,22 +342,27 @@ def plot_chart(log, summary, out_dir, written):
     for ax, (path, (dims, goals)) in zip(axes[0, :], sorted(charts.items())):
         a, b = dims[0], dims[1]
         x, y = log[f"x{path}[{a}]"], log[f"x{path}[{b}]"]
-        ax.plot(x, y, color="0.25", linewidth=1.2, label="tool path")
-        ax.plot(x[0], y[0], "o", color="tab:green", label="start")
-        ax.plot(x[-1], y[-1], "s", color="tab:red", label="end")
+        ax.plot(x, y, color="0.25", linewidth=1.2, label="tool path", zorder=2)
         targets = summary.get("targets", {})
         for k, (target, goal) in enumerate(sorted(goals.items())):
-            ax.plot(goal[a], goal[b], "*", markersize=13, color=colour(k), label=f"{short(target)} goal")
+            ax.plot(goal[a], goal[b], "*", markersize=13, color=colour(k), label=f"{short(target)} goal", zorder=3)
             tolerance = targets[target].get("tolerance") or 0.0
-            if tolerance > 0:
-                ax.add_patch(plt.Circle((goal[a], goal[b]), max(tolerance, 0.02), fill=False, color=colour(k)))
+            if tolerance > 0:  # the reach tolerance, to scale (often hidden by the star)
+                ax.add_patch(plt.Circle((goal[a], goal[b]), tolerance, fill=False, color=colour(k)))
             ax.annotate(target.rsplit("/", 1)[-1], (goal[a], goal[b]), xytext=(6, 6), textcoords="offset points",
                         fontsize="small")
+        # Start and end on top of the goals (a run may start and end at one).
+        ax.plot(x[0], y[0], "o", markersize=11, markerfacecolor="none", markeredgecolor="tab:green",
+                markeredgewidth=2, label="start", zorder=4)
+        ax.plot(x[-1], y[-1], "x", markersize=9, color="tab:red", markeredgewidth=2, label="end", zorder=5)
         kind = nodes.get(path, {}).get("type", "task map")
         unit = "m" if kind in METRE_MAPS else "task units"
-        ax.set_xlabel(f"{short(path)}[{a}] ({unit})")
-        ax.set_ylabel(f"{short(path)}[{b}] ({unit})")
-        ax.set_title(f"Tool path on the chart {path} ({kind}) with the targets' goals", fontsize="medium")
+        (x_name, x_long), (y_name, y_long) = coordinate(summary, path, a), coordinate(summary, path, b)
+        ax.set_xlabel(f"{x_long} ({unit})")
+        ax.set_ylabel(f"{y_long} ({unit})")
+        surface = "the unrolled surface chart" if kind == "map/cylinder_chart" else "the chart"
+        ax.set_title(f"Tool path on {surface} ({x_name}, {y_name}) of {short(path)} ({kind}),\nwith the task targets' "
+                     "goals", fontsize="medium")
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(alpha=0.3)
         legend(ax, len(goals) + 3)
@@ -313,18 +375,21 @@ def plot_clearance(log, summary, out_dir, written):
         return
     t, clearance = log["t"], log["metric/min_clearance_m"]
     figure, ax = plt.subplots(figsize=(10, 4))
-    ax.plot(t, clearance, color="tab:blue", label="minimum clearance over the checked pairs")
+    ax.plot(t, clearance, color="tab:blue", label="minimum clearance over the checked pairs (logged steps)")
     ax.axhline(0.0, color="tab:red", linewidth=1.0, label="contact (0 m)")
     smallest = summary.get("min_clearance_m")
-    if smallest is not None and np.isfinite(clearance).any():
-        k = int(np.nanargmin(clearance))
+    if smallest is not None and math.isfinite(smallest):
         pair = " ~ ".join(summary.get("closest_pair", []))
-        ax.plot(t[k], clearance[k], "v", color="tab:orange", label=f"run minimum {smallest:.3f} m ({pair})")
+        ax.axhline(smallest, color="tab:orange", linestyle=":", linewidth=1.2,
+                   label=f"run minimum over every step {smallest:.4f} m ({pair})")
+    if np.isfinite(clearance).any():
+        k = int(np.nanargmin(clearance))
+        ax.plot(t[k], clearance[k], "v", color="tab:orange", label=f"smallest logged, t = {t[k]:.2f} s")
     ax.set_xlabel("time t (s)")
     ax.set_ylabel("signed distance (m)")
     ax.set_title("Minimum clearance over time (collision avoidance)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize="small")
+    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, frameon=False)
     figure.tight_layout()
     save(figure, out_dir, "clearance.png", written)
 
