@@ -427,35 +427,48 @@ def unique(values):
     return list(dict.fromkeys(values))
 
 
+def robots_of(rows):
+    """The study's robots in order (a study.csv without the robot column: one unnamed robot)."""
+    return unique(r.get("robot", "") for r in rows)
+
+
 def plot_study_convergence(rows, out_dir, written):
+    """Box plots of t_conv per method and transition: a position and a rotation panel per robot."""
     methods = unique(r["method"] for r in rows)
-    transitions = unique(transition_name(r) for r in rows)
-    seeds = len(unique((r["method"], r["seed"]) for r in rows)) // max(1, len(methods))
-    figure, axes = plt.subplots(2, 1, figsize=(max(9.0, 0.32 * len(transitions) * len(methods) + 2.5), 7.5),
-                                sharex=True)
+    robots = robots_of(rows)
+    seeds = len(unique(r["seed"] for r in rows))
+    most = max(len(unique(transition_name(r) for r in rows if r.get("robot", "") == robot)) for robot in robots)
+    panels = [(robot, column, part) for robot in robots
+              for column, part in (("t_conv_pos_s", "position"), ("t_conv_rot_s", "rotation"))]
+    figure, axes = plt.subplots(len(panels), 1, figsize=(max(9.0, 0.32 * most * len(methods) + 2.5),
+                                                          3.4 * len(panels) + 0.8), squeeze=False)
     width = 0.8 / len(methods)
-    for ax, (column, part) in zip(axes, (("t_conv_pos_s", "position"), ("t_conv_rot_s", "rotation"))):
+    for ax, (robot, column, part) in zip(axes[:, 0], panels):
+        mine = [r for r in rows if r.get("robot", "") == robot]
+        transitions = unique(transition_name(r) for r in mine)
         for m, method in enumerate(methods):
             data, positions = [], []
             for k, transition in enumerate(transitions):
-                values = [float(r[column]) for r in rows
+                values = [float(r[column]) for r in mine
                           if r["method"] == method and transition_name(r) == transition and r[column] not in ("", None)]
                 data.append(values if values else [float("nan")])
                 positions.append(k + (m - (len(methods) - 1) / 2) * width)
             boxes = ax.boxplot(data, positions=positions, widths=width * 0.85, patch_artist=True, manage_ticks=False,
-                               flierprops={"markersize": 3})
+                               flierprops={"markersize": 3}, medianprops={"color": "black"})
             for box in boxes["boxes"]:
                 box.set_facecolor(colour(m))
                 box.set_alpha(0.7)
             ax.plot([], [], "s", color=colour(m), alpha=0.7, label=method)
+        ax.set_xticks(range(len(transitions)))
+        ax.set_xticklabels(transitions)
+        ax.set_xlim(-0.6, len(transitions) - 0.4)
         ax.set_ylabel(f"t_conv {part} (s)")
-        ax.set_title(f"Convergence time of the {part} part (missing: never converged)", fontsize="medium")
+        on = f"{robot}: " if robot else ""
+        ax.set_title(f"{on}convergence time of the {part} part (no box: never converged)", fontsize="medium")
         ax.grid(alpha=0.3, axis="y")
         legend(ax, len(methods))
-    axes[-1].set_xticks(range(len(transitions)))
-    axes[-1].set_xticklabels(transitions)
-    axes[-1].set_xlabel("transition (task → task)")
-    figure.suptitle(f"Convergence time per method and transition ({seeds} seeds)")
+    axes[-1, 0].set_xlabel("transition (task → task)")
+    figure.suptitle(f"Convergence time per method and transition ({seeds} seeds; box: quartiles, line: median)")
     figure.tight_layout()
     save(figure, out_dir, "study_convergence.png", written)
 
@@ -490,13 +503,16 @@ def plot_study_inputs(study_dir, rows, transition, out_dir, written):
     source = None if wanted[0] in ("", "start") else int(wanted[0])
     target = int(wanted[1])
     methods = unique(r["method"] for r in rows)
-    figure, axes = plt.subplots(1, len(methods), figsize=(3.6 * len(methods) + 0.5, 4.4), squeeze=False)
-    for m, (ax, method) in enumerate(zip(axes[0, :], methods)):
+    robots = robots_of(rows)
+    figure, axes = plt.subplots(len(robots), len(methods), figsize=(3.6 * len(methods) + 0.5, 4.2 * len(robots) + 0.3),
+                                squeeze=False)
+    for (r, robot), (m, method) in ((a, b) for a in enumerate(robots) for b in enumerate(methods)):
+        ax = axes[r, m]
         labels, runs = None, 0
         for row in rows:
-            if row["method"] != method or (row["from"], row["to"]) != wanted:
+            if row["method"] != method or row.get("robot", "") != robot or (row["from"], row["to"]) != wanted:
                 continue
-            run = os.path.join(runs_dir, f"{method}-{row.get('robot', '')}-{row['seed']}")
+            run = os.path.join(runs_dir, f"{method}-{robot}-{row['seed']}")
             if not os.path.isfile(os.path.join(run, "log.csv")):
                 continue
             log = read_log(os.path.join(run, "log.csv"))
@@ -519,7 +535,7 @@ def plot_study_inputs(study_dir, rows, transition, out_dir, written):
         labels = labels or ["u[0]", "u[1]"]
         ax.set_xlabel(f"{labels[0]} (1 = full push)", fontsize="small")
         ax.set_ylabel(f"{labels[1]} (1 = full push)", fontsize="small")
-        ax.set_title(f"{method} ({runs} runs)", fontsize="medium")
+        ax.set_title(f"{robot + ': ' if robot else ''}{method} ({runs} runs)", fontsize="medium")
         ax.plot([], [], ".", color=colour(m), label="input samples")
         ax.plot([], [], color="0.6", label="full push")
         ax.legend(fontsize="x-small", loc="lower right")
