@@ -49,6 +49,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 
+include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(RmpkitPlugin)
 
@@ -69,6 +70,24 @@ add_dependencies(rmpkit_plugins ${plugin_targets})
 if(RMPKIT_BUILD_TESTS)
   add_dependencies(rmpkit_tests rmpkit_plugins)
 endif()
+
+# The CMake package: find_package(rmpkit) gives rmpkit::core, rmpkit_add_plugin() and, with the tests built, the
+# conformance kit (rmpkit::conformance, rmpkit::test_main); the robots are installed for the kit's robot parents.
+include(CMakePackageConfigHelpers)
+set(RMPKIT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/rmpkit)
+set(RMPKIT_INSTALL_ROBOTSDIR ${CMAKE_INSTALL_DATADIR}/rmpkit/robots)
+if(NOT RMPKIT_WITH_CONFORMANCE_KIT)
+  set(RMPKIT_WITH_CONFORMANCE_KIT OFF)
+endif()
+configure_package_config_file(cmake/rmpkitConfig.cmake.in ${PROJECT_BINARY_DIR}/rmpkitConfig.cmake
+  INSTALL_DESTINATION ${RMPKIT_INSTALL_CMAKEDIR}
+  PATH_VARS CMAKE_INSTALL_LIBDIR CMAKE_INSTALL_BINDIR RMPKIT_INSTALL_ROBOTSDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/rmpkitConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(EXPORT rmpkitTargets NAMESPACE rmpkit:: DESTINATION ${RMPKIT_INSTALL_CMAKEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/rmpkitConfig.cmake ${PROJECT_BINARY_DIR}/rmpkitConfigVersion.cmake
+              cmake/RmpkitPlugin.cmake DESTINATION ${RMPKIT_INSTALL_CMAKEDIR})
+install(DIRECTORY robots/ DESTINATION ${RMPKIT_INSTALL_ROBOTSDIR})
+
 if(RMPKIT_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

@@ -29,7 +29,7 @@ target_link_libraries(rmpkit_core
   PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge tinyxml yaml-cpp Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
 # One std::filesystem setting for the host and every plugin (see Boost.DLL's STB_GNU_UNIQUE trap).
 target_compile_definitions(rmpkit_core PUBLIC BOOST_DLL_USE_STD_FS)
-set_target_properties(rmpkit_core PROPERTIES OUTPUT_NAME rmpkit)
+set_target_properties(rmpkit_core PROPERTIES OUTPUT_NAME rmpkit EXPORT_NAME core)
 
 add_executable(rmpkit cli/main.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp
   cli/plot_command.cpp)
@@ -42,11 +42,10 @@ add_executable(rmpkit_reach_by_hand examples/reach_by_hand.cpp)
 target_link_libraries(rmpkit_reach_by_hand PRIVATE rmpkit_core)
 target_compile_definitions(rmpkit_reach_by_hand PRIVATE RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Installation: <prefix>/bin/rmpkit, <prefix>/lib/librmpkit.so, <prefix>/include/rmpkit/, and the plugins in
-# <prefix>/lib/rmpkit/plugins, where an installed rmpkit finds them as the build tree's does.
-include(GNUInstallDirs)
+# Installation: <prefix>/bin/rmpkit, <prefix>/lib/librmpkit.so (exported as rmpkit::core), <prefix>/include/rmpkit/,
+# and the plugins in <prefix>/lib/rmpkit/plugins, where an installed rmpkit finds them as the build tree's does.
 set_target_properties(rmpkit PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-install(TARGETS rmpkit_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS rmpkit_core EXPORT rmpkitTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS rmpkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/rmpkit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # `rmpkit plot` runs <prefix>/share/rmpkit/rmpkit_plot.py.

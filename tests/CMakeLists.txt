@@ -9,13 +9,39 @@ set(RMPKIT_TEST_DEFINITIONS
   RMPKIT_CLI="$<TARGET_FILE:rmpkit>"
   RMPKIT_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/lib/rmpkit/test_plugins")
 
+# Catch2's main, installed as rmpkit::test_main for out-of-tree plugin tests.
 add_library(rmpkit_test_main STATIC main.cpp)
 target_link_libraries(rmpkit_test_main PUBLIC Catch2::Catch2)
+set_target_properties(rmpkit_test_main PROPERTIES EXPORT_NAME test_main)
+add_library(rmpkit::test_main ALIAS rmpkit_test_main)
 
-add_library(rmpkit_test_support STATIC support/test_support.cpp support/allocation_counter.cpp
-  support/task_map_check.cpp support/plugin_test.cpp support/adapter_loop.cpp)
+# The conformance kit, installed as rmpkit::conformance: the battery (conformance/) and the support code it and plugin
+# tests use (allocation counter, random states, task-map finite differences, plugins from YAML). The in-tree battery
+# (rmpkit_conformance below) and out-of-tree plugin tests link this same library.
+set(RMPKIT_CONFORMANCE_HEADERS support/allocation_counter.hpp support/plugin_test.hpp support/random_state.hpp
+    support/task_map_check.hpp)
+add_library(rmpkit_conformance_kit STATIC conformance/conformance.cpp support/allocation_counter.cpp
+  support/plugin_test.cpp support/random_state.cpp support/task_map_check.cpp)
+target_include_directories(rmpkit_conformance_kit PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rmpkit-testing>)
+target_link_libraries(rmpkit_conformance_kit PUBLIC rmpkit_core Catch2::Catch2 PRIVATE yaml-cpp)
+# Where "robot:<file>" parents of the battery are looked up: the source tree's robots/, or the installed copy.
+target_compile_definitions(rmpkit_conformance_kit PUBLIC
+  $<BUILD_INTERFACE:RMPKIT_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots">
+  $<INSTALL_INTERFACE:RMPKIT_ROBOTS_DIR="$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/rmpkit/robots">)
+set_target_properties(rmpkit_conformance_kit PROPERTIES EXPORT_NAME conformance)
+add_library(rmpkit::conformance ALIAS rmpkit_conformance_kit)
+install(TARGETS rmpkit_test_main rmpkit_conformance_kit EXPORT rmpkitTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${RMPKIT_CONFORMANCE_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rmpkit-testing/support)
+install(FILES conformance/conformance.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rmpkit-testing/conformance)
+set(RMPKIT_WITH_CONFORMANCE_KIT ON PARENT_SCOPE)
+
+# The framework's own test helpers (robots from the source tree, the built CLI, scratch paths), on top of the kit.
+add_library(rmpkit_test_support STATIC support/test_support.cpp support/adapter_loop.cpp)
 target_include_directories(rmpkit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rmpkit_test_support PUBLIC rmpkit_core Catch2::Catch2)
+target_link_libraries(rmpkit_test_support PUBLIC rmpkit_conformance_kit rmpkit_core Catch2::Catch2)
 target_compile_definitions(rmpkit_test_support PUBLIC ${RMPKIT_TEST_DEFINITIONS})
 
 # orocos KDL is a test-only oracle; its CMake config gives variables, so wrap them in a target here.
@@ -62,6 +88,6 @@ add_test(NAME "plot: rmpkit plot writes valid PNG figures of runs and studies"
 
 # The conformance battery runs over every registered leaf policy and task map.
 add_executable(rmpkit_conformance conformance/test_conformance.cpp)
-target_link_libraries(rmpkit_conformance PRIVATE rmpkit_test_main rmpkit_test_support yaml-cpp)
+target_link_libraries(rmpkit_conformance PRIVATE rmpkit_test_main rmpkit_test_support)
 add_dependencies(rmpkit_conformance rmpkit_plugins)
 catch_discover_tests(rmpkit_conformance TEST_PREFIX "conformance: " EXTRA_ARGS --warn NoTests)

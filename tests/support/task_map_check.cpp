@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "support/test_support.hpp"
+#include "support/random_state.hpp"
 
 namespace rmpkit::test {
 namespace {

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "rmpkit/robot_model.hpp"
+#include "support/random_state.hpp"
 
 namespace rmpkit::test {
 
@@ -19,11 +20,6 @@ std::shared_ptr<const RobotModel> loadRobot(const std::string& relative, const R
 
 /// A URDF that exercises every joint type, a floating joint in mid-chain and tilted axes.
 std::string allJointTypesUrdf();
-
-/// Uniform configuration inside bounded limits ([-pi, pi] for unbounded ones); random poses for floating joints.
-Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng);
-/// Velocity with entries uniform in [-scale, scale].
-Eigen::VectorXd randomVelocity(const RobotModel& model, std::mt19937& rng, double scale = 1.0);
 
 /// What a run of the rmpkit CLI printed and returned.
 struct CliRun {
