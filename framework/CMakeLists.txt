@@ -32,7 +32,7 @@ target_compile_definitions(rmpkit_core PUBLIC BOOST_DLL_USE_STD_FS)
 set_target_properties(rmpkit_core PROPERTIES OUTPUT_NAME rmpkit EXPORT_NAME core)
 
 add_executable(rmpkit cli/main.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp
-  cli/plot_command.cpp)
+  cli/plot_command.cpp cli/new_plugin_command.cpp)
 target_link_libraries(rmpkit PRIVATE rmpkit_core)
 # RMPKIT_SOURCE_DIR: where `rmpkit plot` finds tools/rmpkit_plot.py when it is not installed next to the binary.
 target_compile_definitions(rmpkit PRIVATE RMPKIT_VERSION="${PROJECT_VERSION}" RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

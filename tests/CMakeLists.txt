@@ -56,6 +56,7 @@ add_executable(rmpkit_tests
   test_inspection.cpp
   test_study.cpp
   test_cli_experiment.cpp
+  test_cli_new_plugin.cpp
   test_cli_robot.cpp
   test_config.cpp
   test_kdl_oracle.cpp

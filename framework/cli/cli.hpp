@@ -33,6 +33,8 @@ int runMergeCommand(const std::vector<std::string>& args);
 
 /// `rmpkit plot DIR`: PNG figures of a run or a study, drawn by rmpkit_plot.py with python3 and matplotlib.
 int runPlotCommand(const std::vector<std::string>& args);
+/// `rmpkit new-plugin NAME [--dir DIR]`: a plugin folder that builds against the installed rmpkit and passes its tests.
+int runNewPluginCommand(const std::vector<std::string>& args);
 
 /// Parses "v1,v2,..." into finite numbers; throws UsageError naming the option on bad text.
 std::vector<double> parseNumberList(const std::string& option, const std::string& text);

@@ -24,6 +24,8 @@ constexpr const char* kUsage =
     "  merge CSV_OR_DIR... [--out DIR]          merge the shards of a study into one study.csv and study.md\n"
     "  plot DIR [--out DIR] [--transition FROM-TO]\n"
     "                                           PNG figures of a run or a study (python3-matplotlib): DIR/plots\n"
+    "  new-plugin NAME [--dir DIR]              write a plugin folder DIR/NAME that builds against the\n"
+    "                                           installed rmpkit: source, tests, README, a configuration\n"
     "  robot URDF [--floating-base]             list links, joints, frames and collision bodies\n"
     "  robot URDF --frame F --q v1,... [--qd v1,...] [--json] [--floating-base]\n"
     "                                           pose, 6 x nv Jacobian and J̇q̇ of a frame\n"
@@ -54,8 +56,9 @@ int main(int argc, char** argv) {
     if (command == "study") return runStudyCommand(args);
     if (command == "merge") return runMergeCommand(args);
     if (command == "plot") return runPlotCommand(args);
+    if (command == "new-plugin") return runNewPluginCommand(args);
     std::cerr << "rmpkit: error: unknown command '" << command
-              << "'; expected run, check, describe, plugins, study, merge, plot or robot\n\n" << kUsage;
+              << "'; expected run, check, describe, plugins, study, merge, plot, new-plugin or robot\n\n" << kUsage;
     return kExitBadInput;
   } catch (const UsageError& error) {
     std::cerr << "rmpkit " << command << ": error: " << error.what() << "\n";
