@@ -87,6 +87,26 @@ add_test(NAME "plot: rmpkit plot writes valid PNG figures of runs and studies"
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rmpkit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK=${PROJECT_BINARY_DIR}/plot-test -P ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.cmake)
 
+# Out-of-tree plugins against the installed package: the example plugin, and the tutorial's commands (docs/
+# writing_a_plugin.md: rmpkit new-plugin, its build and tests, a run). Under the sanitizers the out-of-tree build would
+# mix instrumented and plain code, so there the entries skip themselves (the plain build runs them); they still
+# register, so both builds list the same tests. Each builds with one job: ctest -j2 may run both at once.
+foreach(mode example tutorial)
+  if(mode STREQUAL "example")
+    set(name "out of tree: examples/out_of_tree/keep_out_box built against the installed package, tested and run")
+  else()
+    set(name "out of tree: the commands of docs/writing_a_plugin.md (rmpkit new-plugin, build, tests, run)")
+  endif()
+  if(RMPKIT_SANITIZE OR RMPKIT_BUILD_FUZZERS)
+    add_test(NAME "${name}" COMMAND sh -c "echo 'skipped in the sanitizer build: the plain build runs it'; exit 77")
+  else()
+    add_test(NAME "${name}"
+      COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DMODE=${mode}
+              -DJOBS=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_test.cmake)
+  endif()
+  set_tests_properties("${name}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
+
 # The conformance battery runs over every registered leaf policy and task map.
 add_executable(rmpkit_conformance conformance/test_conformance.cpp)
 target_link_libraries(rmpkit_conformance PRIVATE rmpkit_test_main rmpkit_test_support)
