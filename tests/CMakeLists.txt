@@ -87,6 +87,10 @@ add_test(NAME "plot: rmpkit plot writes valid PNG figures of runs and studies"
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rmpkit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK=${PROJECT_BINARY_DIR}/plot-test -P ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.cmake)
 
+# docs/errors.md is generated from tests/bad_configs/ and must match it.
+add_test(NAME "docs: docs/errors.md matches tests/bad_configs (tools/error_catalogue.cmake)"
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCHECK=ON -P ${PROJECT_SOURCE_DIR}/tools/error_catalogue.cmake)
+
 # Out-of-tree plugins against the installed package: the example plugin, and the tutorial's commands (docs/
 # writing_a_plugin.md: rmpkit new-plugin, its build and tests, a run). Under the sanitizers the out-of-tree build would
 # mix instrumented and plain code, so there the entries skip themselves (the plain build runs them); they still
