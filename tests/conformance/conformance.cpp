@@ -120,9 +120,14 @@ void checkMap(const TaskMap& map, const Parent& parent) {
 /// Instantiates and checks one plugin below one parent; returns false if the plugin does not fit there.
 bool checkPluginBelow(const RegisteredPlugin& plugin, const std::string& parent_text, const std::string& params,
                       bool must_fit, const std::string& robots_dir) {
+  Parent parent;
+  try {  // a parent that cannot be built is a broken fixture or installation, never a plugin that does not fit
+    parent = makeParent(parent_text, robots_dir);
+  } catch (const Error& error) {
+    FAIL("cannot build the parent '" << parent_text << "' (robots from " << robots_dir << "): " << error.what());
+  }
+  const ParentSpace space = parent.space();
   try {
-    const Parent parent = makeParent(parent_text, robots_dir);
-    const ParentSpace space = parent.space();
     if (plugin.entry->kind == PluginKind::LeafPolicy) {
       const auto leaf = test::leafFromYaml(plugin.entry->id, params, space, parent.robot);
       const std::string reason = leaf->checkParent(space);
@@ -179,8 +184,7 @@ std::vector<Fixture> loadFixtureFile(const std::string& file) {
 
 void checkPlugin(const std::string& id, const std::vector<Fixture>& fixtures, const std::string& robots_dir) {
   const RegisteredPlugin* plugin = test::pluginRegistry()->find(id);
-  INFO(id << ": is it built, and in RMPKIT_PLUGIN_PATH?");
-  REQUIRE(plugin != nullptr);
+  if (plugin == nullptr) FAIL(id << " is not registered: is it built, and its folder in RMPKIT_PLUGIN_PATH?");
   REQUIRE((plugin->entry->kind == PluginKind::LeafPolicy || plugin->entry->kind == PluginKind::TaskMap));
   CHECK(plugin->schema.checkDefaults().empty());
   int covered = 0;

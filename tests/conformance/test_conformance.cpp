@@ -59,3 +59,9 @@ TEST_CASE("a malformed fixture file is an error naming the file and line", "[con
   std::filesystem::remove(file);
   CHECK(conformance::loadFixtureFile(file).empty());  // no file: no fixtures
 }
+
+// [!shouldfail]: this test passes only if the battery fails. The standard parents include the Panda's and the free
+// flyer's roots; with no robots there the battery must fail rather than take them for parents that do not fit.
+TEST_CASE("the battery fails when the robots of its parents cannot be loaded", "[conformance][!shouldfail]") {
+  conformance::checkPlugin("rmp/damping", {}, test::scratchPath("no_robots_here"));
+}
