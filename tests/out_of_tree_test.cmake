@@ -55,7 +55,7 @@ if(MODE STREQUAL "example")
   run_checked(${root} ${CMAKE_COMMAND} --build ${root}/build -j ${JOBS})
   run_checked(${root}/build ${CMAKE_CTEST_COMMAND} --output-on-failure)
   execute_process(COMMAND ${CMAKE_CTEST_COMMAND} -N WORKING_DIRECTORY ${root}/build OUTPUT_VARIABLE listed)
-  if(NOT listed MATCHES "keep_out_box: ?the conformance battery: \"rmp/keep_out_box\"")
+  if(NOT listed MATCHES "keep_out_box: ?the conformance battery on this plugin's leaf policies and task maps")
     fail("the example's tests do not include the conformance battery:\n${listed}")
   endif()
   # Without RMPKIT_PLUGIN_PATH the installed rmpkit does not know the plugin.

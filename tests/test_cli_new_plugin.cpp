@@ -35,8 +35,8 @@ TEST_CASE("rmpkit new-plugin writes a plugin folder named after the plugin", "[c
   CHECK_THAT(readFile(folder / "CMakeLists.txt"), Catch::Contains("find_package(rmpkit 0.1 REQUIRED)") &&
                                                        Catch::Contains("rmpkit_add_plugin(look_at_thing"));
   CHECK_THAT(readFile(folder / "look_at_thing.cpp"),
-             Catch::Contains("class LookAtThingPolicy : public rmpkit::LeafPolicy") &&
-                 Catch::Contains("leafPlugin<LookAtThingPolicy>(\"rmp/look_at_thing\""));
+             Catch::Contains("class LookAtThingLeaf : public rmpkit::LeafPolicy") &&
+                 Catch::Contains("leafPlugin<LookAtThingLeaf>(\"rmp/look_at_thing\""));
   CHECK_THAT(readFile(folder / "test_look_at_thing.cpp"), Catch::Contains("RMPKIT_CONFORMANCE_TESTS(\"rmp/look_at_thing\")"));
   CHECK_THAT(readFile(folder / "look_at_thing.yaml"), Catch::Contains("type: rmp/look_at_thing"));
   CHECK(readFile(folder / "look_at_thing.cpp").find('@') == std::string::npos);  // every placeholder filled

@@ -181,7 +181,7 @@ std::string fill(std::string text, const std::string& name, const std::string& c
   return text;
 }
 
-/// "keep_out" -> "KeepOutPolicy".
+/// "keep_out" -> "KeepOutLeaf".
 std::string className(const std::string& name) {
   std::string result;
   bool upper = true;
@@ -193,7 +193,7 @@ std::string className(const std::string& name) {
     result += upper ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : c;
     upper = false;
   }
-  return result + "Policy";
+  return result + "Leaf";
 }
 
 /// Empty if the name can be a plugin (folder, library rmpkit_NAME, id rmp/NAME), else why not.

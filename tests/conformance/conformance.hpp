@@ -55,10 +55,12 @@ void runConformanceTests(const std::vector<std::string>& ids, const std::string&
 #error "RMPKIT_ROBOTS_DIR is not defined: link the test against rmpkit::conformance"
 #endif
 
-/// One test case running the conformance battery on the listed plugin ids, with the fixtures of the plugin folder's
-/// conformance.yaml (if it has one): RMPKIT_CONFORMANCE_TESTS("rmp/my_policy", "map/my_map").
+/// One test case running the conformance battery on the listed plugin ids (a section each), with the fixtures of the
+/// plugin folder's conformance.yaml (if it has one): RMPKIT_CONFORMANCE_TESTS("rmp/my_policy", "map/my_map"). Once per
+/// test binary. (The test case's name holds no quotes or ids: ctest passes it to Catch2 as a filter, where quotes
+/// would not match.)
 #define RMPKIT_CONFORMANCE_TESTS(...)                                                                          \
-  TEST_CASE("the conformance battery: " #__VA_ARGS__, "[conformance]") {                                       \
+  TEST_CASE("the conformance battery on this plugin's leaf policies and task maps", "[conformance]") {         \
     ::rmpkit::conformance::runConformanceTests({__VA_ARGS__}, RMPKIT_PLUGIN_SOURCE_DIR "/conformance.yaml",   \
                                                RMPKIT_ROBOTS_DIR);                                             \
   }
