@@ -1,4 +1,4 @@
-// adapter/ds_belief: the "Sota" baseline of the task-adaptation study (method.md §4, "Baselines"): Khoramshahi &
+// adapter/ds_belief: the "Sota" baseline of the task-adaptation study (docs/task_adaptation.md): Khoramshahi &
 // Billard (2019), "A dynamical system approach to task-adaptation in physical human-robot interaction".
 //
 //   input_space: {nodes: [/tree/tool], scale: [0.3, 0.3, 0.3]}       # H: the tool point's x, y, z (m)

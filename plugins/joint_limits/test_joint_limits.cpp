@@ -14,7 +14,7 @@ using namespace rmpkit;
 
 namespace {
 
-// The barrier of method.md §2, written again here from the formula, to check the plugin's analytic derivatives.
+// The barrier of docs/mathematics.md, written again here from the formula, to check the plugin's analytic derivatives.
 double barrier(double q, double qd, double l, double u, double sigma) {
   const double s = (q - l) / (u - l), d = 4 * s * (1 - s);
   const double g = std::exp(-qd * qd / (2 * sigma * sigma));

@@ -1,4 +1,4 @@
-// rmp/operator_velocity: the operator's input drives the robot directly (the Manual baselines of method.md §4):
+// rmp/operator_velocity: the operator's input drives the robot directly (the Manual baselines of docs/task_adaptation.md):
 // a velocity tracker on its parent space towards K u, with u the chosen components of the operator's input u_H.
 //
 //   drive:

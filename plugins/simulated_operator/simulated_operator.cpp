@@ -1,4 +1,4 @@
-// input/simulated_operator: a seeded stand-in for the human at the joystick (method.md §4, "How we reproduce it").
+// input/simulated_operator: a seeded stand-in for the human at the joystick (docs/task_adaptation.md).
 //
 //   input:
 //     type: input/simulated_operator

@@ -1,11 +1,11 @@
-// The likelihood, prior and sharpening of task adaptation (method.md §4), free of the tree: unit-testable alone.
+// The likelihood, prior and sharpening of task adaptation (docs/task_adaptation.md), free of the tree: unit-testable alone.
 #pragma once
 
 #include <Eigen/Core>
 
 namespace rmpkit::plugins {
 
-/// The likelihood of one mission policy from its own task space (method.md §4, Eqs. 7–10 and the prior).
+/// The likelihood of one mission policy from its own task space (docs/task_adaptation.md, Eqs. 7–10 and the prior).
 struct TaskLikelihood {
   double cosine = 0.0;       ///< e g: the direction agreement along the horizon, weighted by the evidence
   double conditional = 0.5;  ///< P_cond = ½ (1 + cos)

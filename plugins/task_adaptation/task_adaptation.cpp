@@ -1,5 +1,5 @@
 // adapter/task_adaptation: the operator pushes a joystick in the input manifold H; the adapter infers which
-// mission policy they mean and raises its weight (Allenspach et al., RSS 2024; method.md §4).
+// mission policy they mean and raises its weight (Allenspach et al., RSS 2024; docs/task_adaptation.md).
 //
 //   input_space: {nodes: [/tree/chart, /tree/heading], scale: [0.2, 0.2, 0.5, 0.5, 0.5]}
 //   adapter:

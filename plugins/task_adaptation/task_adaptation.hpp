@@ -1,4 +1,4 @@
-// adapter/task_adaptation: the task-adaptation method of Allenspach et al. (RSS 2024), method.md §4.
+// adapter/task_adaptation: the task-adaptation method of Allenspach et al. (RSS 2024), docs/task_adaptation.md.
 #pragma once
 
 #include <string>

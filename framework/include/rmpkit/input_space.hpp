@@ -1,4 +1,4 @@
-// The operator's input manifold H (method.md §4): coordinates of tree nodes, stacked, with the scaling K, and
+// The operator's input manifold H (docs/task_adaptation.md): coordinates of tree nodes, stacked, with the scaling K, and
 // the per-step linear algebra that adapters and operators share on it.
 #pragma once
 
