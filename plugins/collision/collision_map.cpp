@@ -155,10 +155,15 @@ ParamSchema CollisionMap::schema() {
   s.integer("always_overlapping_samples",
             "self pairs that overlap in every one of this many random configurations are skipped (0: none)", "")
       .defaultsTo(200LL).min(0).max(100000);
+  s.boolean("culling",
+            "skip a pair whose bounding spheres are farther apart than influence_radius before its exact distance; "
+            "off: every pair's distance every step (the same rows, only slower; for measuring what culling saves)")
+      .defaultsTo(true);
   return s;
 }
 
-CollisionMap::CollisionMap(const PluginContext& context) : radius_(context.params.number("influence_radius")) {
+CollisionMap::CollisionMap(const PluginContext& context)
+    : radius_(context.params.number("influence_radius")), culling_(context.params.boolean("culling")) {
   if (!context.robot) throw ParameterError("", "needs a robot, and this tree has none");
   const RobotModel& robot = *context.robot;
   nv_ = robot.nv();
@@ -365,21 +370,23 @@ bool CollisionMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspac
   ws.min_clearance = std::numeric_limits<double>::infinity();
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const Pair& pair = pairs_[p];
-    const Body& a = bodies_[pair.a];
-    double lower;
-    if (pair.self) {
-      lower = (ws.body_bound[pair.a] - ws.body_bound[pair.b]).norm() - a.shape.bound_radius -
-              bodies_[pair.b].shape.bound_radius;
-    } else if (obstacles_[pair.b].shape.kind == Shape::Kind::Plane) {
-      const Pose& plane = ws.obstacle_pose[pair.b];
-      lower = plane.R.col(2).dot(ws.body_bound[pair.a] - plane.t) - a.shape.bound_radius;
-    } else {
-      lower = (ws.body_bound[pair.a] - ws.obstacle_bound[pair.b]).norm() - a.shape.bound_radius -
-              obstacles_[pair.b].shape.bound_radius;
-    }
-    if (lower > radius_) {
-      if (ws.checked == 0 && lower < ws.min_clearance) ws.min_clearance = lower, ws.closest = static_cast<int>(p);
-      continue;
+    if (culling_) {
+      const Body& a = bodies_[pair.a];
+      double lower;
+      if (pair.self) {
+        lower = (ws.body_bound[pair.a] - ws.body_bound[pair.b]).norm() - a.shape.bound_radius -
+                bodies_[pair.b].shape.bound_radius;
+      } else if (obstacles_[pair.b].shape.kind == Shape::Kind::Plane) {
+        const Pose& plane = ws.obstacle_pose[pair.b];
+        lower = plane.R.col(2).dot(ws.body_bound[pair.a] - plane.t) - a.shape.bound_radius;
+      } else {
+        lower = (ws.body_bound[pair.a] - ws.obstacle_bound[pair.b]).norm() - a.shape.bound_radius -
+                obstacles_[pair.b].shape.bound_radius;
+      }
+      if (lower > radius_) {
+        if (ws.checked == 0 && lower < ws.min_clearance) ws.min_clearance = lower, ws.closest = static_cast<int>(p);
+        continue;
+      }
     }
     pairGeometry(pair, bodies_, obstacles_, ws, static_cast<int>(p));
     const double d = ws.geometry[p].distance;

@@ -53,7 +53,8 @@ struct Pair {
 /// The collision task map (see the file comment). evaluate() allocates nothing for the analytic pairs.
 class CollisionMap : public TaskMap {
  public:
-  /// influence_radius (m), world, self_collision, allowed, cylinders, max_active_pairs, always_overlapping_samples.
+  /// influence_radius (m), world, self_collision, allowed, cylinders, max_active_pairs, always_overlapping_samples,
+  /// culling.
   static ParamSchema schema();
   /// Builds the bodies, obstacles and pairs from the robot and context.world; throws ParameterError.
   explicit CollisionMap(const PluginContext& context);
@@ -81,6 +82,7 @@ class CollisionMap : public TaskMap {
 
  private:
   double radius_;
+  bool culling_ = true;  ///< bounding-sphere broad phase on (off: every pair reaches the narrow phase)
   int rows_ = 0;
   int nv_ = 0;
   std::vector<Body> bodies_;

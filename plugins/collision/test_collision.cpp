@@ -361,6 +361,44 @@ TEST_CASE("map/collision evaluates without allocating (exact pairs; FCL pairs me
   }
 }
 
+TEST_CASE("map/collision with culling off gives the same rows and checks every pair", "[collision]") {
+  const auto robot = test::loadRobot("panda/panda.urdf");
+  World world;
+  // Near the arm and 3 m away (culled), of every primitive kind, and a floor.
+  for (int k = 0; k < 8; ++k) {
+    const char* type = k % 4 == 0 ? "sphere" : k % 4 == 1 ? "box" : k % 4 == 2 ? "capsule" : "cylinder";
+    const double far = k < 4 ? 0.0 : 3.0;
+    world.obstacles.push_back(obstacle(type, Eigen::Vector3d(0.35 + far + 0.1 * k, -0.3 + 0.15 * k, 0.3 + 0.05 * k),
+                                       Eigen::Vector3d(0.2 * k, 0.1, 0)));
+    world.obstacles.back().name += std::to_string(k);
+  }
+  world.obstacles.push_back(obstacle("plane", Eigen::Vector3d(0, 0, -0.02), Eigen::Vector3d::Zero()));
+  const auto culled = makeMap(robot, world, "{}");
+  const auto every = makeMap(robot, world, "{culling: false}");
+  REQUIRE(every->pairs().size() == culled->pairs().size());
+  auto culled_ws = culled->createWorkspace(test::robotRoot(*robot));
+  auto every_ws = every->createWorkspace(test::robotRoot(*robot));
+  Kinematics kin(*robot);
+  const int m = culled->outputDim();
+  Eigen::VectorXd x(m), xd(m), jd(m), x2(m), xd2(m), jd2(m);
+  Eigen::MatrixXd J(m, 7), J2(m, 7);
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 30; ++trial) {
+    const Eigen::VectorXd q = test::randomConfiguration(*robot, rng), v = test::randomVelocity(*robot, rng);
+    kin.update(q, v);
+    TaskMapInput in{q, v, &kin, 0.0};
+    TaskMapOutput out{x, xd, J, jd}, out2{x2, xd2, J2, jd2};
+    REQUIRE(culled->evaluate(in, out, culled_ws.get()));
+    REQUIRE(every->evaluate(in, out2, every_ws.get()));
+    CHECK((x2 == x && xd2 == xd && J2 == J && jd2 == jd));  // bit for bit: the same pairs make the rows
+    StepMetric culled_metrics[2], every_metrics[2];
+    REQUIRE(culled->stepMetrics(culled_ws.get(), culled_metrics, 2) >= 1);
+    REQUIRE(every->stepMetrics(every_ws.get(), every_metrics, 2) == 2);
+    CHECK(every_metrics[0].value == static_cast<double>(every->pairs().size()));  // pairs_checked_per_step
+    CHECK(culled_metrics[0].value < every_metrics[0].value);
+  }
+}
+
 TEST_CASE("mesh files: malformed ones are reported by line", "[collision]") {
   const std::string dir = tempDir();
   auto write = [&](const std::string& name, const std::string& text) {
