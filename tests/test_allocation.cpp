@@ -1,13 +1,16 @@
-// The control step allocates nothing: heap allocations are counted over 1000 steps of realistic trees.
+// The control step allocates nothing: heap allocations are counted over 1000 steps of realistic trees, and over
+// the whole inspection missions with task adaptation and the simulated operator running.
 #include <limits>
 #include <random>
 
 #include <catch2/catch.hpp>
 
 #include "rmpkit/leaves.hpp"
+#include "rmpkit/simulation.hpp"
 #include "rmpkit/task_maps.hpp"
 #include "rmpkit/tree.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/experiment_stepper.hpp"
 #include "support/test_support.hpp"
 
 using namespace rmpkit;
@@ -89,4 +92,35 @@ TEST_CASE("1000 control steps of the free-flying robot allocate nothing", "[allo
   tree.addLeaf(tree.root(), "damping", std::make_shared<DampingLeaf>(1.0, 0.1));
   TreeData data = tree.createData();
   CHECK(allocationsOver(tree, data, *robot, 1000, 52) == 0);
+}
+
+// The missions as `rmpkit run` takes them (configs/inspection): kinematics, surface charts, collision avoidance on the
+// arm (24 wall panels, a floor, self-collision), the simulated operator's input, the leaves, task adaptation's
+// weights, pullback and resolve, every step from the first to the last (every transition of the operator's sequence).
+TEST_CASE("the inspection missions allocate nothing per step, with the adapter and the simulated operator", "[allocation][inspection]") {
+  for (const char* config : {"configs/inspection/free_flyer.yaml", "configs/inspection/panda.yaml"}) {
+    INFO(config);
+    LoadOptions options;
+    // The sanitizer pass runs the first 4 s only (same code, ~10x slower).
+    if (test::sampleCount(1, 0) == 0) options.overrides.push_back("simulation.duration=4");
+    const Experiment experiment = loadExperiment(test::sourcePath(config), options);
+    REQUIRE(experiment.adapter);
+    REQUIRE(experiment.input);
+    test::ExperimentStepper stepper(experiment);
+    stepper.controlStep();  // warm-up outside the count (the adapter forms its groups, in pre-sized storage)
+    stepper.integrate();
+    test::startCountingAllocations();
+    const long long steps = stepper.runToEnd();
+    const std::size_t allocations = test::stopCountingAllocations();
+    INFO((steps + 1) << " control steps");
+    CHECK(allocations == 0);
+    CHECK(stepper.faultEvents() == 0);
+    if (test::sampleCount(1, 0) == 1) CHECK(stepper.inputFinished());  // the operator visited every task
+    // The stepper took the steps runExperiment takes: both end in the same state, bit for bit.
+    const RunResult run = runExperiment(experiment, RunOptions{});
+    REQUIRE(run.ok);
+    CHECK(run.steps == steps);  // the index of the last step: the warm-up was step 0
+    CHECK(run.final_q == stepper.q());
+    CHECK(run.final_qd == stepper.v());
+  }
 }
