@@ -29,16 +29,18 @@ InputSpaceKinematics::InputSpaceKinematics(const RmpTree& tree, const InputSpace
   for (NodeId n : nodes_) B_.push_back(Eigen::MatrixXd::Zero(all[static_cast<std::size_t>(n)].dim, d));
 }
 
-bool InputSpaceKinematics::update(const TreeData& data) {
+bool InputSpaceKinematics::updateJacobians(const TreeData& data) {
   const auto& all = tree_.nodes();
-  // Parents come before children, so one pass in node order chains J_root(n) = J(n) J_root(parent).
+  // Parents come before children, so one pass in node order chains J_root(n) = J(n) J_root(parent); below the root
+  // J_root(parent) = I, whose product would only copy J(n).
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (!needed_[i]) continue;
     if (i == 0) {
       root_J_[0].setIdentity();
       continue;
     }
-    root_J_[i].noalias() = data.J(static_cast<NodeId>(i)) * root_J_[static_cast<std::size_t>(all[i].parent)];
+    if (all[i].parent == 0) root_J_[i] = data.J(static_cast<NodeId>(i));
+    else root_J_[i].noalias() = data.J(static_cast<NodeId>(i)) * root_J_[static_cast<std::size_t>(all[i].parent)];
   }
   for (int k = 0; k < space_.dim(); ++k) {
     const auto& c = space_.coordinates[static_cast<std::size_t>(k)];
@@ -51,12 +53,22 @@ bool InputSpaceKinematics::update(const TreeData& data) {
   const double epsilon = 1e-10 * (1.0 + gram_.diagonal().maxCoeff());
   gram_.diagonal().array() += epsilon;
   llt_->compute(gram_);
+  return llt_->info() == Eigen::Success && h_.allFinite() && hd_.allFinite();
+}
+
+bool InputSpaceKinematics::update(const TreeData& data) {
+  const bool factored = updateJacobians(data);
   if (llt_->info() != Eigen::Success) return false;
   solved_ = J_H_;
   llt_->solveInPlace(solved_);  // (J_H J_Hᵀ + εI)⁻¹ J_H, the transpose of J_H⁺
   J_H_pinv_ = solved_.transpose();
   for (std::size_t k = 0; k < nodes_.size(); ++k) B_[k].noalias() = rootJacobian(k) * J_H_pinv_;
-  return h_.allFinite() && hd_.allFinite() && J_H_pinv_.allFinite();
+  return factored && J_H_pinv_.allFinite();
+}
+
+void InputSpaceKinematics::pseudoInverseTimes(Eigen::Ref<Eigen::VectorXd> w, Eigen::Ref<Eigen::VectorXd> y) const {
+  llt_->solveInPlace(w);
+  y.noalias() = J_H_.transpose() * w;
 }
 
 }  // namespace rmpkit

@@ -32,6 +32,12 @@ TaskLikelihood taskLikelihood(const Eigen::Ref<const Eigen::MatrixXd>& M, double
                               const Eigen::Ref<const Eigen::VectorXd>& d, const Eigen::Ref<const Eigen::VectorXd>& v,
                               const LikelihoodParams& params);
 
+/// λ_max of a symmetric metric M (n × n): in closed form for n ≤ 3 (Eigen's computeDirect: relative error about
+/// 1e-15, near 1e-8 where the two largest eigenvalues nearly coincide), else by cyclic Jacobi in the pre-sized
+/// scratch (n × n, n × n, n); NaN if that does not converge. No allocation.
+double largestEigenvalue(const Eigen::Ref<const Eigen::MatrixXd>& M, Eigen::MatrixXd& scratch, Eigen::MatrixXd& vectors,
+                         Eigen::VectorXd& values);
+
 /// w = 1 − exp(−½ dᵀ(M/λ_max)d / r²): 0 at the policy's optimum, 1 away from it (r = goal_radius).
 double awayFromOptimum(const Eigen::Ref<const Eigen::MatrixXd>& M, double lambda_max,
                        const Eigen::Ref<const Eigen::VectorXd>& d, double goal_radius, double epsilon);

@@ -25,7 +25,6 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include <rmpkit/symmetric_eigen.hpp>
 
 namespace rmpkit::plugins {
 
@@ -42,13 +41,32 @@ struct State : Workspace {
   bool grouped = false, initialised = false;
   std::vector<double> alpha, likelihood, conditional, prior, share;
   Eigen::VectorXd operator_part;                // K u_H
-  std::vector<double> away, lambda_max;         // per leaf: w (0 at the optimum) and λ_max(M)
+  std::vector<double> away, lambda_max;         // per leaf: w (0 at the optimum; leaders only) and λ_max(M)
   std::vector<char> valid;                      // per leaf: evaluated this step
   std::vector<Eigen::VectorXd> way, velocity, push;  // d_i, v_i, B_i K u_H per leaf
-  std::vector<Eigen::MatrixXd> metric_copy, eigenvectors;
+  Eigen::VectorXd h_scratch;                    // d_H: the right-hand side of a solve with J_H J_Hᵀ
+  Eigen::VectorXd robot_push, robot_motion;     // nv: J_H⁺ K u_H and J_H⁺ ḣ_R
+  std::vector<Eigen::MatrixXd> metric_copy, eigenvectors;  // per leaf: scratch of largestEigenvalue() above 3 × 3
   std::vector<Eigen::VectorXd> eigenvalues;
   std::vector<std::uint64_t> support;           // per leaf: the H coordinates its space depends on
 };
+
+// y = A x and z = A w in one pass, row by row into registers: for the 2 × 6 to 3 × 7 root Jacobians Eigen's general
+// matrix-vector kernel, or column updates through memory, cost several times the multiplications themselves.
+void multiplyTwo(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, const Eigen::VectorXd& w, Eigen::VectorXd& y,
+                 Eigen::VectorXd& z) {
+  const Eigen::Index rows = A.rows(), cols = A.cols();
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double ax = 0.0, aw = 0.0;
+    for (Eigen::Index j = 0; j < cols; ++j) {
+      const double a = A(i, j);
+      ax += a * x[j];
+      aw += a * w[j];
+    }
+    y[i] = ax;
+    z[i] = aw;
+  }
+}
 
 int findRoot(std::vector<int>& parent, int i) {
   while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)];
@@ -181,6 +199,9 @@ std::unique_ptr<Workspace> TaskAdaptation::prepare(const RmpTree& tree) const {
   state->lambda_max.assign(n, 1.0);
   state->valid.assign(n, 0);
   state->operator_part = Eigen::VectorXd::Zero(space_.dim());
+  state->h_scratch = Eigen::VectorXd::Zero(space_.dim());
+  state->robot_push = Eigen::VectorXd::Zero(tree.rootDim());
+  state->robot_motion = Eigen::VectorXd::Zero(tree.rootDim());
   for (std::size_t i = 0; i < n; ++i) {
     const int dim = tree.nodes()[static_cast<std::size_t>(state->leaves[i])].dim;
     state->way.push_back(Eigen::VectorXd::Zero(dim));
@@ -195,7 +216,9 @@ std::unique_ptr<Workspace> TaskAdaptation::prepare(const RmpTree& tree) const {
 
 bool TaskAdaptation::update(const AdapterInput& in, Eigen::Ref<Eigen::VectorXd> weights, Workspace* workspace) const {
   auto& s = *static_cast<State*>(workspace);
-  if (!s.kinematics->update(in.data)) return false;
+  // The groups come from the supports of every B_i, formed once; after that B_i is only ever applied to ḣ_R and
+  // K u_H, so each step takes J_H⁺ times those two (two solves) and then J_i times the results, not B_i itself.
+  if (!(s.grouped ? s.kinematics->updateJacobians(in.data) : s.kinematics->update(in.data))) return false;
   const std::size_t n = s.leaves.size();
   if (!s.initialised) {
     for (std::size_t i = 0; i < n; ++i) s.alpha[i] = std::clamp(weights[s.leaves[i]], alpha_min_, 1.0);
@@ -203,6 +226,10 @@ bool TaskAdaptation::update(const AdapterInput& in, Eigen::Ref<Eigen::VectorXd> 
   }
   s.operator_part.setZero();
   if (in.u.size() == space_.dim()) s.operator_part.array() = space_.scale.array() * in.u.array();
+  s.h_scratch = s.operator_part;
+  s.kinematics->pseudoInverseTimes(s.h_scratch, s.robot_push);
+  s.h_scratch = s.kinematics->hd();
+  s.kinematics->pseudoInverseTimes(s.h_scratch, s.robot_motion);
   if (!s.grouped) {
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::MatrixXd& B = s.kinematics->B(i);
@@ -223,10 +250,11 @@ bool TaskAdaptation::update(const AdapterInput& in, Eigen::Ref<Eigen::VectorXd> 
     const TreeNode& node = in.tree.nodes()[static_cast<std::size_t>(leaf)];
     const LeafInput leaf_in{in.data.x(node.parent), in.data.xd(node.parent), in.t, in.data.kinematics()};
     if (!node.leaf->goalDisplacement(leaf_in, s.way[i]) || !s.way[i].allFinite()) continue;
-    s.metric_copy[i] = in.data.M(leaf);
-    if (symmetricEigenInPlace(s.metric_copy[i], s.eigenvectors[i], s.eigenvalues[i]) < 0) continue;
-    s.lambda_max[i] = s.eigenvalues[i].maxCoeff();
-    s.away[i] = awayFromOptimum(in.data.M(leaf), s.lambda_max[i], s.way[i], goal_radius_, params_.epsilon);
+    s.lambda_max[i] = largestEigenvalue(in.data.M(leaf), s.metric_copy[i], s.eigenvectors[i], s.eigenvalues[i]);
+    if (!std::isfinite(s.lambda_max[i])) continue;
+    // w is read for group leaders only (below); the others skip its metric norm and exponential.
+    if (s.leader[static_cast<std::size_t>(s.group[i])] == static_cast<int>(i))
+      s.away[i] = awayFromOptimum(in.data.M(leaf), s.lambda_max[i], s.way[i], goal_radius_, params_.epsilon);
     s.valid[i] = 1;
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -235,8 +263,8 @@ bool TaskAdaptation::update(const AdapterInput& in, Eigen::Ref<Eigen::VectorXd> 
     // not a wish: ḣ_R counts with the leader's w, the operator's K u_H in full.
     const int leader = s.leader[static_cast<std::size_t>(s.group[i])];
     const double settle = leader >= 0 && s.valid[static_cast<std::size_t>(leader)] ? s.away[static_cast<std::size_t>(leader)] : 1.0;
-    s.push[i].noalias() = s.kinematics->B(i) * s.operator_part;
-    s.velocity[i].noalias() = s.kinematics->B(i) * s.kinematics->hd();
+    const Eigen::MatrixXd& J = s.kinematics->rootJacobian(i);  // B_i w = J_i (J_H⁺ w)
+    multiplyTwo(J, s.robot_push, s.robot_motion, s.push[i], s.velocity[i]);
     s.velocity[i] *= settle;
     s.velocity[i] += s.push[i];
     const TaskLikelihood p = taskLikelihood(in.data.M(s.leaves[i]), s.lambda_max[i], s.way[i], s.velocity[i], s.params[i]);

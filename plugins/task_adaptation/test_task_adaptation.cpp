@@ -1,11 +1,14 @@
 // adapter/task_adaptation: the likelihood and prior against hand-derived values, the paper's 2-D example, conflict
 // groups, weights that hold under u_H = 0, no NaN at an optimum, no allocation per step, messages.
 #include <cmath>
+#include <random>
 
 #include <catch2/catch.hpp>
 
 #include "likelihood.hpp"
 #include "rmpkit/config.hpp"
+#include "rmpkit/input_space.hpp"
+#include "rmpkit/symmetric_eigen.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/test_support.hpp"
 
@@ -204,6 +207,55 @@ TEST_CASE("an adaptation step allocates nothing", "[task_adaptation]") {
   test::startCountingAllocations();
   for (int k = 0; k < 200; ++k) loop.step();
   CHECK(test::stopCountingAllocations() == 0);
+}
+
+TEST_CASE("the largest eigenvalue of a metric: closed forms up to 3 x 3 agree with Jacobi", "[task_adaptation]") {
+  std::mt19937 rng(17);
+  std::normal_distribution<double> normal;
+  for (int n = 1; n <= 5; ++n) {
+    Eigen::MatrixXd scratch(n, n), vectors(n, n), jacobi_scratch(n, n), jacobi_vectors(n, n);
+    Eigen::VectorXd values(n), jacobi_values(n);
+    for (int trial = 0; trial < 200; ++trial) {
+      Eigen::MatrixXd A(n, n);
+      for (int i = 0; i < A.size(); ++i) A.data()[i] = normal(rng);
+      Eigen::MatrixXd M = A * A.transpose();
+      if (trial % 4 == 1) M = 3.0 * Eigen::MatrixXd::Identity(n, n);                  // isotropic: all equal
+      if (trial % 4 == 2) M.col(0).setZero(), M.row(0).setZero();                      // singular
+      if (trial % 4 == 3) M = A.col(0) * A.col(0).transpose() + 1e-3 * Eigen::MatrixXd::Identity(n, n);  // rank 1 + δI
+      jacobi_scratch = M;
+      REQUIRE(symmetricEigenInPlace(jacobi_scratch, jacobi_vectors, jacobi_values) >= 0);
+      const double expected = jacobi_values.maxCoeff();
+      INFO("n " << n << ", trial " << trial << "\n" << M);
+      CHECK(rmpkit::plugins::largestEigenvalue(M, scratch, vectors, values) ==
+            Approx(expected).epsilon(1e-12).margin(1e-12));
+    }
+  }
+}
+
+TEST_CASE("J_H⁺ w from the factor alone equals the pseudo-inverse's product, and B_k w is J_k J_H⁺ w", "[task_adaptation]") {
+  Loop loop(twoTargets("{}"));
+  loop.v = Eigen::Vector3d(0.3, -0.2, 0.5);
+  loop.step();
+  const RmpTree& tree = *loop.experiment.tree;
+  const std::vector<NodeId> nodes{loop.id("/tree/tool"), loop.id("/tree/heading")};
+  InputSpaceKinematics full(tree, *loop.experiment.input_space, nodes), factor_only(tree, *loop.experiment.input_space, nodes);
+  REQUIRE(full.update(loop.data));
+  REQUIRE(factor_only.updateJacobians(loop.data));
+  CHECK(factor_only.h() == full.h());
+  CHECK(factor_only.hd() == full.hd());
+  CHECK(factor_only.jacobian() == full.jacobian());
+  const Eigen::MatrixXd pinv = full.jacobian().transpose() *
+                               (full.jacobian() * full.jacobian().transpose() +
+                                1e-10 * (1.0 + (full.jacobian() * full.jacobian().transpose()).diagonal().maxCoeff()) *
+                                    Eigen::MatrixXd::Identity(2, 2)).inverse();
+  const Eigen::Vector2d w(0.7, -0.4);
+  Eigen::VectorXd scratch = w, y(3);
+  factor_only.pseudoInverseTimes(scratch, y);
+  CHECK(test::relativelyClose(y, pinv * w, 1e-12));
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    CHECK(factor_only.rootJacobian(k) == loop.data.J(nodes[k]));  // maps below the root: J_root = J
+    CHECK(test::relativelyClose(factor_only.rootJacobian(k) * y, full.B(k) * w, 1e-12));
+  }
 }
 
 TEST_CASE("adapter/task_adaptation explains what it needs", "[task_adaptation]") {

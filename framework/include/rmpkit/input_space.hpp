@@ -35,6 +35,13 @@ class InputSpaceKinematics {
   InputSpaceKinematics(const RmpTree& tree, const InputSpace& space, std::vector<NodeId> nodes);
   /// Computes h, ḣ, J_H, J_H⁺ = J_Hᵀ(J_H J_Hᵀ + εI)⁻¹ and every B_k from this step's tree data.
   bool update(const TreeData& data);
+  /// Computes h, ḣ, J_H, the root Jacobians and the factor of J_H J_Hᵀ + εI, but neither J_H⁺ nor B_k: for callers
+  /// that need B_k w for a few vectors w only, as J_k (J_H⁺ w) with pseudoInverseTimes() and rootJacobian(), which
+  /// spares the d_H × nv solve and every product B_k. B() keeps its last update()'s values.
+  bool updateJacobians(const TreeData& data);
+  /// y = J_H⁺ w (nv, robot velocity per H velocity times w) after update() or updateJacobians(); w (d_H) is
+  /// overwritten with (J_H J_Hᵀ + εI)⁻¹ w. No allocation.
+  void pseudoInverseTimes(Eigen::Ref<Eigen::VectorXd> w, Eigen::Ref<Eigen::VectorXd> y) const;
   /// Coordinates h_R of the robot in H (task units).
   const Eigen::VectorXd& h() const { return h_; }
   /// Velocity ḣ_R (task units/s).
