@@ -28,7 +28,7 @@ struct CollisionWorkspace : Workspace {
   std::vector<int> candidates;                 // pairs within the radius this step
   Eigen::MatrixXd Ja, Jb;                      // 3 x nv point Jacobians
   FclScratch fcl;
-  double min_clearance = 0.0;  // smallest distance of the checked pairs, else the smallest bounding-sphere gap
+  double min_clearance = 0.0;  // smallest distance of the checked pairs, else the smallest broad-phase gap
   int closest = -1;
   int checked = 0;
 };
@@ -363,7 +363,8 @@ bool CollisionMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspac
     ws.obstacle_bound[j] = ws.obstacle_pose[j].transformPoint(obstacles_[j].shape.bound_center);
   }
 
-  // Broad phase: bounding spheres (a half-space: the height of the body's sphere); then the narrow phase.
+  // Broad phase: bounding spheres (a half-space: the height of the body's sphere; a box: the sphere centre's distance
+  // to the box); then the narrow phase.
   ws.candidates.clear();
   ws.checked = 0;
   ws.closest = -1;
@@ -379,6 +380,12 @@ bool CollisionMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspac
       } else if (obstacles_[pair.b].shape.kind == Shape::Kind::Plane) {
         const Pose& plane = ws.obstacle_pose[pair.b];
         lower = plane.R.col(2).dot(ws.body_bound[pair.a] - plane.t) - a.shape.bound_radius;
+      } else if (obstacles_[pair.b].shape.kind == Shape::Kind::Box) {
+        // The box itself, not its bounding sphere, which is loose for long thin boxes (a tank's wall panels put
+        // every body within the sphere of some panel): the body sphere centre's distance to the box is as cheap.
+        lower = pointBoxOutsideDistance(ws.obstacle_pose[pair.b], obstacles_[pair.b].shape.half_size,
+                                        ws.body_bound[pair.a]) -
+                a.shape.bound_radius;
       } else {
         lower = (ws.body_bound[pair.a] - ws.obstacle_bound[pair.b]).norm() - a.shape.bound_radius -
                 obstacles_[pair.b].shape.bound_radius;

@@ -70,7 +70,7 @@ class CollisionMap : public TaskMap {
   bool evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspace* workspace) const override;
   /// Of the last evaluate(): pairs_checked_per_step (mean over the run) and min_clearance_m (min, with
   /// closest_pair): the smallest signed distance of the checked pairs (m), or, if none was within the
-  /// influence radius, the smallest bounding-sphere gap (a lower bound of the distance, above the radius).
+  /// influence radius, the smallest broad-phase gap (a lower bound of the distance, above the radius).
   int stepMetrics(const Workspace* workspace, StepMetric* out, int capacity) const override;
   /// Counts of pairs checked and skipped, the bodies, every self pair, the pairs skipped as always overlapping.
   std::vector<std::string> describe() const override;

@@ -77,8 +77,10 @@ void sweptObstacleDistance(const Shape& a, const Pose& pose_a, const Shape& b, c
   Eigen::Matrix3d H;
   double s = 0.0;
   if (a.kind == Shape::Kind::Capsule) {
-    // D is convex along the segment: bisection on the sign of dD/ds = ∇D · e_a.
+    // D is convex along the segment: bisection on the sign of dD/ds = ∇D · e_a, which needs ∇D only (not the
+    // Hessian and nearest point of pointBoxDistance, the bulk of its cost; the same operations give the same ∇D).
     auto slope = [&](double at) {
+      if (b.kind == Shape::Kind::Box) return pointBoxGradient(pose_b, b.half_size, a0 + at * ea).dot(ea);
       pointObstacleDistance(b, pose_b, a0 + at * ea, D, n, H, nearest);
       return n.dot(ea);
     };
@@ -191,35 +193,57 @@ void distance(const Shape& a, const Pose& pose_a, const Shape& b, const Pose& po
   else supportPlaneDistance(a, pose_a, pose_b, out);
 }
 
+namespace {
+/// A point seen from a box: its coordinates in the box frame, the nearest point of the box's volume (clamped) and
+/// outside = |local − clamped| (0 inside); inside, the nearest face's axis and depth below it; the unit normal n_local
+/// (box frame) of the signed distance's gradient.
+struct BoxPoint {
+  Eigen::Vector3d local, clamped, delta, n_local;
+  double outside = 0.0, depth = 0.0;
+  int axis = 0;
+};
+
+BoxPoint boxPoint(const Pose& box, const Eigen::Vector3d& h, const Eigen::Vector3d& p) {
+  BoxPoint b;
+  b.local = box.R.transpose() * (p - box.t);
+  b.clamped = b.local.cwiseMax(-h).cwiseMin(h);
+  b.delta = b.local - b.clamped;
+  b.outside = b.delta.norm();
+  if (b.outside > 0.0) {
+    b.n_local = b.delta / b.outside;
+  } else {
+    b.depth = h[0] - std::abs(b.local[0]);
+    for (int i = 1; i < 3; ++i)
+      if (h[i] - std::abs(b.local[i]) < b.depth) b.depth = h[i] - std::abs(b.local[i]), b.axis = i;
+    b.n_local.setZero();
+    b.n_local[b.axis] = b.local[b.axis] >= 0.0 ? 1.0 : -1.0;
+  }
+  return b;
+}
+}  // namespace
+
+Eigen::Vector3d pointBoxGradient(const Pose& box, const Eigen::Vector3d& h, const Eigen::Vector3d& p) {
+  return box.R * boxPoint(box, h, p).n_local;
+}
+
 void pointBoxDistance(const Pose& box, const Eigen::Vector3d& h, const Eigen::Vector3d& p, double& D,
                       Eigen::Vector3d& n, Eigen::Matrix3d& H, Eigen::Vector3d& nearest) {
-  const Eigen::Vector3d local = box.R.transpose() * (p - box.t);
-  const Eigen::Vector3d clamped = local.cwiseMax(-h).cwiseMin(h);
-  const Eigen::Vector3d delta = local - clamped;
-  const double outside = delta.norm();
-  if (outside > 0.0) {
+  const BoxPoint b = boxPoint(box, h, p);
+  n = box.R * b.n_local;
+  if (b.outside > 0.0) {
     // Outside: the distance to the clamped point; curved (H ≠ 0) only across the clamped axes beyond a face.
-    D = outside;
-    const Eigen::Vector3d n_local = delta / outside;
+    D = b.outside;
     Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
     for (int i = 0; i < 3; ++i)
-      if (local[i] != clamped[i]) P(i, i) = 1.0;
-    n = box.R * n_local;
-    H = box.R * ((P - n_local * n_local.transpose()) / outside) * box.R.transpose();
-    nearest = box.transformPoint(clamped);
+      if (b.local[i] != b.clamped[i]) P(i, i) = 1.0;
+    H = box.R * ((P - b.n_local * b.n_local.transpose()) / b.outside) * box.R.transpose();
+    nearest = box.transformPoint(b.clamped);
   } else {
     // Inside: minus the depth below the nearest face; flat.
-    int axis = 0;
-    double depth = h[0] - std::abs(local[0]);
-    for (int i = 1; i < 3; ++i)
-      if (h[i] - std::abs(local[i]) < depth) depth = h[i] - std::abs(local[i]), axis = i;
-    D = -depth;
-    Eigen::Vector3d n_local = Eigen::Vector3d::Zero();
-    n_local[axis] = local[axis] >= 0.0 ? 1.0 : -1.0;
-    n = box.R * n_local;
+    D = -b.depth;
     H.setZero();
-    Eigen::Vector3d face = local;
-    face[axis] = n_local[axis] * h[axis];
+    Eigen::Vector3d face = b.local;
+    face[b.axis] = b.n_local[b.axis] * h[b.axis];
     nearest = box.transformPoint(face);
   }
 }

@@ -61,6 +61,17 @@ bool analytic(const Shape& a, const Shape& b);
 /// Exact distance of a (world pose pose_a of its shape frame) to b (pose_b); only for analytic(a, b). No allocation.
 void distance(const Shape& a, const Pose& pose_a, const Shape& b, const Pose& pose_b, PairGeometry& out);
 
+/// Distance (m) of a point p (world) to a box's volume (half sizes h, pose of its centre); 0 inside. No allocation.
+/// Inline: the broad phase calls it for every body against every box obstacle.
+inline double pointBoxOutsideDistance(const Pose& box, const Eigen::Vector3d& h, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d local = box.R.transpose() * (p - box.t);
+  return (local - local.cwiseMax(-h).cwiseMin(h)).norm();
+}
+
+/// ∇D alone (unit, world) of pointBoxDistance() at p, by the same operations (the same bits): for searches along a
+/// segment that need the slope only.
+Eigen::Vector3d pointBoxGradient(const Pose& box, const Eigen::Vector3d& h, const Eigen::Vector3d& p);
+
 /// Signed distance of a point p (world) to a box (half sizes h, pose of its centre): D, ∇D and the Hessian.
 void pointBoxDistance(const Pose& box, const Eigen::Vector3d& h, const Eigen::Vector3d& p, double& D,
                       Eigen::Vector3d& n, Eigen::Matrix3d& H, Eigen::Vector3d& nearest);

@@ -397,6 +397,23 @@ TEST_CASE("map/collision with culling off gives the same rows and checks every p
     CHECK(every_metrics[0].value == static_cast<double>(every->pairs().size()));  // pairs_checked_per_step
     CHECK(culled_metrics[0].value < every_metrics[0].value);
   }
+  // A wall panel 0.78 m behind the arm whose bounding sphere (radius 0.85 m) reaches the base: culled by the box.
+  World walled = world;
+  walled.obstacles.push_back(obstacle("box", Eigen::Vector3d(-0.8, 0, 0.6), Eigen::Vector3d::Zero(), ", size: [0.05, 1.2, 1.2]"));
+  walled.obstacles.back().name = "panel";
+  const auto with_panel = makeMap(robot, walled, "{}");
+  auto panel_ws = with_panel->createWorkspace(test::robotRoot(*robot));
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+  kin.update(readyPose(), v);
+  TaskMapInput in{readyPose(), v, &kin, 0.0};
+  TaskMapOutput out{x, xd, J, jd}, out2{x2, xd2, J2, jd2};
+  REQUIRE(culled->evaluate(in, out, culled_ws.get()));
+  REQUIRE(with_panel->evaluate(in, out2, panel_ws.get()));
+  StepMetric without_metrics[2], with_metrics[2];
+  REQUIRE(culled->stepMetrics(culled_ws.get(), without_metrics, 2) >= 1);
+  REQUIRE(with_panel->stepMetrics(panel_ws.get(), with_metrics, 2) >= 1);
+  CHECK(with_metrics[0].value == without_metrics[0].value);  // none of the panel's pairs reached the narrow phase
+  CHECK((x2 == x && J2 == J));
 }
 
 TEST_CASE("mesh files: malformed ones are reported by line", "[collision]") {
