@@ -1,11 +1,11 @@
 // Full control steps (issue #7), every tree built from YAML through the framework's loader, the step taken as
 // runExperiment takes it (tests/support/experiment_stepper.hpp): pushforward, the operator's input, the leaves,
 // task adaptation, pullback, resolve; without the run's bookkeeping (log, step metrics, goal errors).
-//  - step/...: one step at a fixed state, repeated (Google Benchmark's time is the step's);
-//  - mission/...: the closed loop of a whole run from its initial state (the inspection missions with the simulated
-//    operator, the arm reaching among obstacles); every step timed, the counters give the step's median, 99th
-//    percentile and maximum, and the shares of task adaptation and of the operator (Google Benchmark's time is a
-//    whole run's control time);
+//  - ...Step/...: one step at a fixed state, repeated (Google Benchmark's time is the step's);
+//  - ...Mission/...: the closed loop of a whole run from its initial state (the inspection missions with the simulated
+//    operator, the arm reaching among obstacles); every step timed, the counters give the step's mean, median, 99th
+//    percentile and maximum, and, from one more run timed phase by phase, the shares of task adaptation and of the
+//    operator (Google Benchmark's time is a whole run's control time);
 //  - adaptation/...: adapter/task_adaptation's update() alone and the step it runs in, with 6, 20, 100 mission policies;
 //  - scaling/...: the step against the number of joints, of leaves and of obstacles.
 #include <algorithm>
@@ -64,24 +64,20 @@ void pandaObstaclesStep(benchmark::State& state, bool curvature) {
                                                   {std::string("simulation.curvature_terms=") + (curvature ? "true" : "false")}));
 }
 
-/// Whole runs of an experiment, each step timed phase by phase; see the file comment for the counters.
-void missionLoop(benchmark::State& state, const Experiment& e) {
-  test::ExperimentStepper stepper(e);
-  stepper.setRecording(false);
-  // Every step's time, of up to 16 runs; reserved so that the timed loop does not allocate.
-  const std::size_t most_steps = static_cast<std::size_t>(std::llround(e.simulation.duration / e.simulation.dt)) + 2;
-  std::vector<double> step_ns;
-  step_ns.reserve(16 * most_steps);
-  double total_ns = 0.0, adaptation_ns = 0.0, input_ns = 0.0;
-  long long steps = 0, runs = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    stepper.reset();
-    if (step_ns.size() + most_steps > step_ns.capacity()) step_ns.clear();  // full: the percentiles of the later runs
-    state.ResumeTiming();
-    double run_ns = 0.0;
-    for (;;) {
-      const Clock::time_point t0 = Clock::now();
+/// Times summed over one run.
+struct RunTimes {
+  double step_ns = 0.0, input_ns = 0.0, adaptation_ns = 0.0;
+  long long steps = 0;
+};
+
+/// One whole run from the stepper's state, every step timed (two clock reads around it, about 40 ns each on this
+/// machine); with phases, also the operator's input and the adapter (four more reads inside the step). Appends each
+/// step's time to step_ns if given (reserved by the caller: no allocation).
+RunTimes timeRun(test::ExperimentStepper& stepper, bool phases, std::vector<double>* step_ns) {
+  RunTimes times;
+  for (;;) {
+    const Clock::time_point t0 = Clock::now();
+    if (phases) {
       stepper.pushforward();
       const Clock::time_point t1 = Clock::now();
       stepper.readInput();
@@ -91,35 +87,59 @@ void missionLoop(benchmark::State& state, const Experiment& e) {
       stepper.adapt();
       const Clock::time_point t4 = Clock::now();
       benchmark::DoNotOptimize(stepper.resolve().data());
-      const Clock::time_point t5 = Clock::now();
-      const double ns = nanoseconds(t0, t5);
-      step_ns.push_back(ns);
-      run_ns += ns;
-      input_ns += nanoseconds(t1, t2);
-      adaptation_ns += nanoseconds(t3, t4);
-      ++steps;
-      if (stepper.runEndsHere()) break;
-      stepper.integrate();
+      times.input_ns += nanoseconds(t1, t2);
+      times.adaptation_ns += nanoseconds(t3, t4);
+    } else {
+      benchmark::DoNotOptimize(stepper.controlStep().data());
     }
-    total_ns += run_ns;
-    ++runs;
-    state.SetIterationTime(run_ns * 1e-9);
+    const double ns = nanoseconds(t0, Clock::now());
+    if (step_ns) step_ns->push_back(ns);
+    times.step_ns += ns;
+    ++times.steps;
+    if (stepper.runEndsHere()) return times;
+    stepper.integrate();
   }
+}
+
+/// Whole runs of an experiment, each step timed; then one more run timed phase by phase for the shares of the
+/// adapter and the operator. See the file comment for the counters.
+void missionLoop(benchmark::State& state, const Experiment& e) {
+  test::ExperimentStepper stepper(e);
+  stepper.setRecording(false);
+  // Every step's time, of up to 16 runs; reserved so that the timed loop does not allocate.
+  const std::size_t most_steps = static_cast<std::size_t>(std::llround(e.simulation.duration / e.simulation.dt)) + 2;
+  std::vector<double> step_ns;
+  step_ns.reserve(16 * most_steps);
+  RunTimes all;
+  long long runs = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    stepper.reset();
+    if (step_ns.size() + most_steps > step_ns.capacity()) step_ns.clear();  // full: the percentiles of the later runs
+    state.ResumeTiming();
+    const RunTimes run = timeRun(stepper, false, &step_ns);
+    all.step_ns += run.step_ns;
+    all.steps += run.steps;
+    ++runs;
+    state.SetIterationTime(run.step_ns * 1e-9);
+  }
+  stepper.reset();
+  const RunTimes phases = timeRun(stepper, true, nullptr);
   std::vector<double> sorted = step_ns;
   std::sort(sorted.begin(), sorted.end());
   auto percentile = [&](double p) { return sorted[static_cast<std::size_t>(p * static_cast<double>(sorted.size() - 1))]; };
-  state.counters["steps_per_run"] = static_cast<double>(steps) / static_cast<double>(runs);
-  state.counters["step_mean_ns"] = total_ns / static_cast<double>(steps);
+  state.counters["steps_per_run"] = static_cast<double>(all.steps) / static_cast<double>(runs);
+  state.counters["step_mean_ns"] = all.step_ns / static_cast<double>(all.steps);
   state.counters["step_p50_ns"] = percentile(0.5);
   state.counters["step_p99_ns"] = percentile(0.99);
   state.counters["step_max_ns"] = sorted.back();
   if (e.adapter) {  // without one, the phase would only time the clock
-    state.counters["adaptation_ns"] = adaptation_ns / static_cast<double>(steps);
-    state.counters["adaptation_share"] = adaptation_ns / total_ns;
+    state.counters["adaptation_ns"] = phases.adaptation_ns / static_cast<double>(phases.steps);
+    state.counters["adaptation_share"] = phases.adaptation_ns / phases.step_ns;
   }
   if (e.input) {
-    state.counters["operator_ns"] = input_ns / static_cast<double>(steps);
-    state.counters["operator_share"] = input_ns / total_ns;
+    state.counters["operator_ns"] = phases.input_ns / static_cast<double>(phases.steps);
+    state.counters["operator_share"] = phases.input_ns / phases.step_ns;
   }
 }
 
