@@ -2,6 +2,7 @@
 """Markdown tables of the rmpkit benchmark suite from Google Benchmark's JSON (--benchmark_out).
 
     tools/benchmark_table.py out/benchmarks/*.json > out/benchmarks/results.md
+    tools/benchmark_table.py --before OLD.json NEW.json...   # before / after of the benchmarks in both
 
 Reads the median aggregate of every benchmark (run with --benchmark_repetitions; a run without repetitions is
 read as its own median), prints one table per part of the suite and the real-time targets with met / missed.
@@ -237,7 +238,32 @@ def main(paths):
     print("\n".join(out))
 
 
+def compare(before_paths, after_paths):
+    """Before / after table of every benchmark present in both: the time, or for whole runs the step's median,
+    and the adaptation share where there is one."""
+    before, _ = load(before_paths)
+    after, _ = load(after_paths)
+    rows = []
+    for name in sorted(set(before) & set(after)):
+        old, new = before[name], after[name]
+        if "step_p50_ns" in new:
+            old_ns, new_ns = counter(old, "step_p50_ns"), counter(new, "step_p50_ns")
+            what = "step median"
+        else:
+            old_ns, new_ns = ns(old), ns(new)
+            what = "time"
+        share = ""
+        if "adaptation_share" in new:
+            share = f"{pct(counter(old, 'adaptation_share'))} → {pct(counter(new, 'adaptation_share'))}"
+        rows.append([f"`{name}`", what, fmt_ns(old_ns), fmt_ns(new_ns), f"{old_ns / new_ns:.2f}×", share])
+    print(table(["benchmark", "", "before", "after", "speed-up", "adaptation share"], rows))
+
+
 if __name__ == "__main__":
-    if len(sys.argv) < 2:
-        sys.exit("usage: benchmark_table.py RESULT.json...")
-    main(sys.argv[1:])
+    arguments = sys.argv[1:]
+    if len(arguments) >= 3 and arguments[0] == "--before":
+        compare([arguments[1]], arguments[2:])
+    elif arguments and not arguments[0].startswith("--"):
+        main(arguments)
+    else:
+        sys.exit("usage: benchmark_table.py RESULT.json... | --before OLD.json NEW.json...")

@@ -380,15 +380,15 @@ bool CollisionMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspac
       } else if (obstacles_[pair.b].shape.kind == Shape::Kind::Plane) {
         const Pose& plane = ws.obstacle_pose[pair.b];
         lower = plane.R.col(2).dot(ws.body_bound[pair.a] - plane.t) - a.shape.bound_radius;
-      } else if (obstacles_[pair.b].shape.kind == Shape::Kind::Box) {
-        // The box itself, not its bounding sphere, which is loose for long thin boxes (a tank's wall panels put
-        // every body within the sphere of some panel): the body sphere centre's distance to the box is as cheap.
-        lower = pointBoxOutsideDistance(ws.obstacle_pose[pair.b], obstacles_[pair.b].shape.half_size,
-                                        ws.body_bound[pair.a]) -
-                a.shape.bound_radius;
       } else {
         lower = (ws.body_bound[pair.a] - ws.obstacle_bound[pair.b]).norm() - a.shape.bound_radius -
                 obstacles_[pair.b].shape.bound_radius;
+        // A box's bounding sphere is loose for long thin boxes (a tank's wall panels put every body inside the
+        // sphere of some panel): where the spheres do not cull, the body sphere's distance to the box itself may.
+        if (lower <= radius_ && obstacles_[pair.b].shape.kind == Shape::Kind::Box)
+          lower = pointBoxOutsideDistance(ws.obstacle_pose[pair.b], obstacles_[pair.b].shape.half_size,
+                                          ws.body_bound[pair.a]) -
+                  a.shape.bound_radius;
       }
       if (lower > radius_) {
         if (ws.checked == 0 && lower < ws.min_clearance) ws.min_clearance = lower, ws.closest = static_cast<int>(p);
