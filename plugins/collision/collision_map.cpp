@@ -185,6 +185,7 @@ CollisionMap::CollisionMap(const PluginContext& context)
   if (context.world && context.params.boolean("world"))
     for (const auto& config : context.world->obstacles) {
       Obstacle o{config, config.motion.type != ObstacleMotion::Type::Static, shapeOfObstacle(config), nullptr};
+      if (o.shape.kind == Shape::Kind::Box) o.box_slack = o.shape.bound_radius - o.shape.half_size.minCoeff();
       obstacles_.push_back(std::move(o));
     }
 
@@ -384,10 +385,11 @@ bool CollisionMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspac
         lower = (ws.body_bound[pair.a] - ws.obstacle_bound[pair.b]).norm() - a.shape.bound_radius -
                 obstacles_[pair.b].shape.bound_radius;
         // A box's bounding sphere is loose for long thin boxes (a tank's wall panels put every body inside the
-        // sphere of some panel): where the spheres do not cull, the body sphere's distance to the box itself may.
-        if (lower <= radius_ && obstacles_[pair.b].shape.kind == Shape::Kind::Box)
-          lower = pointBoxOutsideDistance(ws.obstacle_pose[pair.b], obstacles_[pair.b].shape.half_size,
-                                          ws.body_bound[pair.a]) -
+        // sphere of some panel): where the spheres do not cull, the body sphere's distance to the box itself may,
+        // if it can exceed the sphere gap by enough.
+        const Obstacle& b = obstacles_[pair.b];
+        if (lower <= radius_ && b.shape.kind == Shape::Kind::Box && lower + b.box_slack > radius_)
+          lower = pointBoxOutsideDistance(ws.obstacle_pose[pair.b], b.shape.half_size, ws.body_bound[pair.a]) -
                   a.shape.bound_radius;
       }
       if (lower > radius_) {

@@ -40,6 +40,7 @@ struct Obstacle {
   bool moves = false;
   Shape shape;            ///< in the obstacle frame
   std::shared_ptr<const FclObject> fcl;
+  double box_slack = 0.0;  ///< a box: bound radius − smallest half size, the most its box test adds to a sphere gap (m)
 };
 
 /// A checked pair: robot body a against obstacle b, or against robot body b (self).
