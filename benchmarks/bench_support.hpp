@@ -59,10 +59,11 @@ inline std::string writeTemporaryFile(const std::string& name, const std::string
   return path;
 }
 
-/// The Panda state of every Panda benchmark (issue #5's): q (rad), every joint at 0.3 rad/s.
+/// The configuration q (rad) of every Panda benchmark (issue #5's state).
 inline Eigen::VectorXd pandaQ() {
   return (Eigen::VectorXd(7) << 0.2, -0.5, 0.1, -2.0, 0.1, 1.6, 0.7).finished();
 }
+/// The velocity of that state: every joint at 0.3 rad/s.
 inline Eigen::VectorXd pandaV() { return Eigen::VectorXd::Constant(7, 0.3); }
 
 /// A fixed random state of a robot (seeded): joints uniform within their limits ([-π, π] if unbounded), a floating

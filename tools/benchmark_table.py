@@ -18,7 +18,7 @@ ADAPTATION_SHARE_TARGET = 0.05  # task adaptation's share of the step it runs in
 
 
 def load(paths):
-    """name -> benchmark entry (the median aggregate), and the context of the first file."""
+    """name -> benchmark entry (the median aggregate), and the context of the file that ran first."""
     results, context = {}, None
     for path in paths:
         try:
@@ -26,7 +26,9 @@ def load(paths):
                 data = json.load(handle)
         except (OSError, ValueError):  # a binary whose benchmarks a --benchmark_filter left out writes no results
             continue
-        context = context or data.get("context", {})
+        this = data.get("context", {})
+        if context is None or this.get("date", "") < context.get("date", ""):
+            context = this
         plain = {}
         for entry in data.get("benchmarks", []):
             name = re.sub(r"/manual_time$", "", entry.get("run_name", entry["name"]))
@@ -145,8 +147,11 @@ def main(paths):
         if "adaptation_share" in on:
             share = counter(on, "adaptation_share")
             targets.append((f"task adaptation ≤ 5 % of the step: {label}", pct(share), share <= ADAPTATION_SHARE_TARGET))
-    out.append(table(["step", "median, curvature on", "median, curvature off", "mean", "99th percentile",
-                      "adaptation", "operator"], rows))
+    if rows:
+        out.append(table(["step", "median, curvature on", "median, curvature off", "mean", "99th percentile",
+                          "adaptation", "operator"], rows))
+    else:
+        out.pop()  # no full-step results (a --benchmark_filter left them out)
 
     # Task adaptation.
     updates = dict(series(results, r"adaptationUpdate/policies:(\d+)"))
@@ -156,7 +161,10 @@ def main(paths):
         rows = []
         for n in sorted(updates):
             update = ns(updates[n])
-            step = ns(steps[n]) if n in steps else float("nan")
+            if n not in steps:
+                rows.append([n, fmt_ns(update), "–", "–"])
+                continue
+            step = ns(steps[n])
             rows.append([n, fmt_ns(update), fmt_ns(step), pct(update / step)])
             targets.append((f"task adaptation ≤ 5 % of the step: {n} mission policies", pct(update / step),
                             update / step <= ADAPTATION_SHARE_TARGET))
