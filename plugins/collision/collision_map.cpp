@@ -28,7 +28,7 @@ struct CollisionWorkspace : Workspace {
   std::vector<int> candidates;                 // pairs within the radius this step
   Eigen::MatrixXd Ja, Jb;                      // 3 x nv point Jacobians
   FclScratch fcl;
-  double min_clearance = 0.0;  // smallest distance of the checked pairs, else the smallest bounding-sphere gap
+  double min_clearance = 0.0;  // smallest distance of the checked pairs, else the smallest broad-phase gap
   int closest = -1;
   int checked = 0;
 };
@@ -155,10 +155,15 @@ ParamSchema CollisionMap::schema() {
   s.integer("always_overlapping_samples",
             "self pairs that overlap in every one of this many random configurations are skipped (0: none)", "")
       .defaultsTo(200LL).min(0).max(100000);
+  s.boolean("culling",
+            "skip a pair whose bounding spheres are farther apart than influence_radius before its exact distance; "
+            "off: every pair's distance every step (the same rows, only slower; for measuring what culling saves)")
+      .defaultsTo(true);
   return s;
 }
 
-CollisionMap::CollisionMap(const PluginContext& context) : radius_(context.params.number("influence_radius")) {
+CollisionMap::CollisionMap(const PluginContext& context)
+    : radius_(context.params.number("influence_radius")), culling_(context.params.boolean("culling")) {
   if (!context.robot) throw ParameterError("", "needs a robot, and this tree has none");
   const RobotModel& robot = *context.robot;
   nv_ = robot.nv();
@@ -180,6 +185,7 @@ CollisionMap::CollisionMap(const PluginContext& context) : radius_(context.param
   if (context.world && context.params.boolean("world"))
     for (const auto& config : context.world->obstacles) {
       Obstacle o{config, config.motion.type != ObstacleMotion::Type::Static, shapeOfObstacle(config), nullptr};
+      if (o.shape.kind == Shape::Kind::Box) o.box_slack = o.shape.bound_radius - o.shape.half_size.minCoeff();
       obstacles_.push_back(std::move(o));
     }
 
@@ -358,28 +364,38 @@ bool CollisionMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspac
     ws.obstacle_bound[j] = ws.obstacle_pose[j].transformPoint(obstacles_[j].shape.bound_center);
   }
 
-  // Broad phase: bounding spheres (a half-space: the height of the body's sphere); then the narrow phase.
+  // Broad phase: bounding spheres (a half-space: the height of the body's sphere; a box: the sphere centre's distance
+  // to the box); then the narrow phase.
   ws.candidates.clear();
   ws.checked = 0;
   ws.closest = -1;
   ws.min_clearance = std::numeric_limits<double>::infinity();
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const Pair& pair = pairs_[p];
-    const Body& a = bodies_[pair.a];
-    double lower;
-    if (pair.self) {
-      lower = (ws.body_bound[pair.a] - ws.body_bound[pair.b]).norm() - a.shape.bound_radius -
-              bodies_[pair.b].shape.bound_radius;
-    } else if (obstacles_[pair.b].shape.kind == Shape::Kind::Plane) {
-      const Pose& plane = ws.obstacle_pose[pair.b];
-      lower = plane.R.col(2).dot(ws.body_bound[pair.a] - plane.t) - a.shape.bound_radius;
-    } else {
-      lower = (ws.body_bound[pair.a] - ws.obstacle_bound[pair.b]).norm() - a.shape.bound_radius -
-              obstacles_[pair.b].shape.bound_radius;
-    }
-    if (lower > radius_) {
-      if (ws.checked == 0 && lower < ws.min_clearance) ws.min_clearance = lower, ws.closest = static_cast<int>(p);
-      continue;
+    if (culling_) {
+      const Body& a = bodies_[pair.a];
+      double lower;
+      if (pair.self) {
+        lower = (ws.body_bound[pair.a] - ws.body_bound[pair.b]).norm() - a.shape.bound_radius -
+                bodies_[pair.b].shape.bound_radius;
+      } else if (obstacles_[pair.b].shape.kind == Shape::Kind::Plane) {
+        const Pose& plane = ws.obstacle_pose[pair.b];
+        lower = plane.R.col(2).dot(ws.body_bound[pair.a] - plane.t) - a.shape.bound_radius;
+      } else {
+        lower = (ws.body_bound[pair.a] - ws.obstacle_bound[pair.b]).norm() - a.shape.bound_radius -
+                obstacles_[pair.b].shape.bound_radius;
+        // A box's bounding sphere is loose for long thin boxes (a tank's wall panels put every body inside the
+        // sphere of some panel): where the spheres do not cull, the body sphere's distance to the box itself may,
+        // if it can exceed the sphere gap by enough.
+        const Obstacle& b = obstacles_[pair.b];
+        if (lower <= radius_ && b.shape.kind == Shape::Kind::Box && lower + b.box_slack > radius_)
+          lower = pointBoxOutsideDistance(ws.obstacle_pose[pair.b], b.shape.half_size, ws.body_bound[pair.a]) -
+                  a.shape.bound_radius;
+      }
+      if (lower > radius_) {
+        if (ws.checked == 0 && lower < ws.min_clearance) ws.min_clearance = lower, ws.closest = static_cast<int>(p);
+        continue;
+      }
     }
     pairGeometry(pair, bodies_, obstacles_, ws, static_cast<int>(p));
     const double d = ws.geometry[p].distance;

@@ -40,6 +40,7 @@ struct Obstacle {
   bool moves = false;
   Shape shape;            ///< in the obstacle frame
   std::shared_ptr<const FclObject> fcl;
+  double box_slack = 0.0;  ///< a box: bound radius − smallest half size, the most its box test adds to a sphere gap (m)
 };
 
 /// A checked pair: robot body a against obstacle b, or against robot body b (self).
@@ -53,7 +54,8 @@ struct Pair {
 /// The collision task map (see the file comment). evaluate() allocates nothing for the analytic pairs.
 class CollisionMap : public TaskMap {
  public:
-  /// influence_radius (m), world, self_collision, allowed, cylinders, max_active_pairs, always_overlapping_samples.
+  /// influence_radius (m), world, self_collision, allowed, cylinders, max_active_pairs, always_overlapping_samples,
+  /// culling.
   static ParamSchema schema();
   /// Builds the bodies, obstacles and pairs from the robot and context.world; throws ParameterError.
   explicit CollisionMap(const PluginContext& context);
@@ -69,7 +71,7 @@ class CollisionMap : public TaskMap {
   bool evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspace* workspace) const override;
   /// Of the last evaluate(): pairs_checked_per_step (mean over the run) and min_clearance_m (min, with
   /// closest_pair): the smallest signed distance of the checked pairs (m), or, if none was within the
-  /// influence radius, the smallest bounding-sphere gap (a lower bound of the distance, above the radius).
+  /// influence radius, the smallest broad-phase gap (a lower bound of the distance, above the radius).
   int stepMetrics(const Workspace* workspace, StepMetric* out, int capacity) const override;
   /// Counts of pairs checked and skipped, the bodies, every self pair, the pairs skipped as always overlapping.
   std::vector<std::string> describe() const override;
@@ -81,6 +83,7 @@ class CollisionMap : public TaskMap {
 
  private:
   double radius_;
+  bool culling_ = true;  ///< bounding-sphere broad phase on (off: every pair reaches the narrow phase)
   int rows_ = 0;
   int nv_ = 0;
   std::vector<Body> bodies_;
