@@ -18,6 +18,7 @@
 
 #include "bench_support.hpp"
 #include "support/experiment_stepper.hpp"
+#include "support/yaml_text.hpp"
 
 using namespace rmpkit;
 
@@ -29,22 +30,13 @@ double nanoseconds(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double, std::nano>(to - from).count();
 }
 
-/// "[a, b, ...]" of a vector.
-std::string yamlList(const Eigen::VectorXd& values) {
-  std::ostringstream text;
-  text.precision(10);
-  text << "[";
-  for (Eigen::Index i = 0; i < values.size(); ++i) text << (i ? ", " : "") << values[i];
-  text << "]";
-  return text.str();
-}
 
 /// The arm of the real-time target: the Panda with hand target, posture, joint limits, damping, self-collision and
 /// issue #5's n obstacles in its workspace, starting at the fixed Panda state.
 std::string pandaObstaclesConfig(int n, double duration) {
   std::ostringstream text;
-  text << "robot:\n  urdf: " << bench::sourcePath("robots/panda/panda.urdf") << "\n  q0: " << yamlList(bench::pandaQ())
-       << "\n  qd0: " << yamlList(bench::pandaV()) << "\n"
+  text << "robot:\n  urdf: " << bench::sourcePath("robots/panda/panda.urdf") << "\n  q0: " << test::yamlList(bench::pandaQ())
+       << "\n  qd0: " << test::yamlList(bench::pandaV()) << "\n"
        << bench::obstaclesNearArm(n) << bench::pandaFullTree() << "simulation: {duration: " << duration
        << ", dt: 0.002}\n";
   return text.str();
@@ -230,8 +222,8 @@ void jointScaling(benchmark::State& state, bool collision) {
   const std::string urdf = bench::writeTemporaryFile("chain" + std::to_string(n) + ".urdf", bench::chainUrdf(n));
   const RobotModel chain = RobotModel::fromUrdfFile(urdf);
   std::ostringstream text;
-  text << "robot:\n  urdf: " << urdf << "\n  q0: " << yamlList(bench::chainQ(n))
-       << "\n  qd0: " << yamlList(Eigen::VectorXd::Constant(n, 0.3)) << "\n";
+  text << "robot:\n  urdf: " << urdf << "\n  q0: " << test::yamlList(bench::chainQ(n))
+       << "\n  qd0: " << test::yamlList(Eigen::VectorXd::Constant(n, 0.3)) << "\n";
   if (collision) text << bench::obstaclesInRoom(10, chain, bench::chainQ(n));
   text << "tree:\n";
   if (collision)
@@ -250,8 +242,8 @@ void leafScaling(benchmark::State& state) {
   const char* const links[] = {"panda_link1", "panda_link2", "panda_link3", "panda_link4",
                                "panda_link5", "panda_link6", "panda_link7", "panda_hand_tcp"};
   std::ostringstream text;
-  text << "robot:\n  urdf: " << bench::sourcePath("robots/panda/panda.urdf") << "\n  q0: " << yamlList(bench::pandaQ())
-       << "\n  qd0: " << yamlList(bench::pandaV()) << "\ntree:\n";
+  text << "robot:\n  urdf: " << bench::sourcePath("robots/panda/panda.urdf") << "\n  q0: " << test::yamlList(bench::pandaQ())
+       << "\n  qd0: " << test::yamlList(bench::pandaV()) << "\ntree:\n";
   for (int k = 0; k < n; ++k)
     text << "  p" << k << ":\n    type: map/link_point\n    params: {link: " << links[k % 8] << ", offset: [0, 0, "
          << 0.02 * (k / 8) << "]}\n    children: {reach: {type: rmp/position_target, params: {goal: [0.4, "
@@ -266,8 +258,8 @@ void obstacleScaling(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const RobotModel panda = RobotModel::fromUrdfFile(bench::sourcePath("robots/panda/panda.urdf"));
   std::ostringstream text;
-  text << "robot:\n  urdf: " << bench::sourcePath("robots/panda/panda.urdf") << "\n  q0: " << yamlList(bench::pandaQ())
-       << "\n  qd0: " << yamlList(bench::pandaV()) << "\n"
+  text << "robot:\n  urdf: " << bench::sourcePath("robots/panda/panda.urdf") << "\n  q0: " << test::yamlList(bench::pandaQ())
+       << "\n  qd0: " << test::yamlList(bench::pandaV()) << "\n"
        << bench::obstaclesInRoom(n, panda, bench::pandaQ()) << bench::pandaFullTree() << "simulation: {duration: 1}\n";
   fixedStateStep(state, bench::loadExperimentText(text.str()));
 }

@@ -14,19 +14,12 @@
 #include "rmpkit/lie.hpp"
 #include "rmpkit/simulation.hpp"
 #include "support/test_support.hpp"
+#include "support/yaml_text.hpp"
 
 using namespace rmpkit;
 
 namespace {
 
-std::string vectorText(const Eigen::VectorXd& v) {
-  std::ostringstream text;
-  text.precision(17);
-  text << "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) text << (i ? ", " : "") << v[i];
-  text << "]";
-  return text.str();
-}
 
 const TargetResult& targetAt(const RunResult& result, const std::string& path) {
   for (const TargetResult& target : result.targets)
@@ -88,11 +81,11 @@ TEST_CASE("the Panda reaches 100 seeded random poses from random starts and neve
     const Eigen::Vector3d yaw_pitch_roll = goal.R.eulerAngles(2, 1, 0);
     LoadOptions options;
     options.registry = registry;
-    options.overrides = {"robot.q0=" + vectorText(start), "tree.hand.reach.params.goal=" + vectorText(goal.t),
-                         "tree.wrist.params.goal_rpy=" + vectorText(yaw_pitch_roll.reverse())};
+    options.overrides = {"robot.q0=" + test::yamlList(start), "tree.hand.reach.params.goal=" + test::yamlList(goal.t),
+                         "tree.wrist.params.goal_rpy=" + test::yamlList(yaw_pitch_roll.reverse())};
     const Experiment experiment = loadExperiment(config, options);
     const RunResult result = runExperiment(experiment, RunOptions{});
-    INFO("trial " << trial << ", start " << vectorText(start) << ", goal configuration " << vectorText(goal_q));
+    INFO("trial " << trial << ", start " << test::yamlList(start) << ", goal configuration " << test::yamlList(goal_q));
     REQUIRE(result.ok);
     CHECK(result.joint_limit_violations == 0);
     CHECK(result.fault_events == 0);

@@ -11,6 +11,7 @@
 #include "support/plugin_test.hpp"
 #include "support/task_map_check.hpp"
 #include "support/test_support.hpp"
+#include "support/yaml_text.hpp"
 
 using namespace rmpkit;
 
@@ -22,14 +23,6 @@ Eigen::Matrix3d fromRpy(const Eigen::Vector3d& rpy) {
       .toRotationMatrix();
 }
 
-std::string list(const Eigen::VectorXd& values) {
-  std::ostringstream text;
-  text.precision(17);
-  text << "[";
-  for (Eigen::Index i = 0; i < values.size(); ++i) text << (i ? ", " : "") << values[i];
-  text << "]";
-  return text.str();
-}
 
 /// The pose (position, rotation) of a frame on `link` at (offset, offset_R), in the frame of `reference` ("" world).
 std::pair<Eigen::Vector3d, Eigen::Matrix3d> poseIn(const RobotModel& robot, const Eigen::VectorXd& q,
@@ -68,9 +61,9 @@ TEST_CASE("map/frame_pose is (p - p_goal, log(R_goal^T R)) in the world or a lin
   const Eigen::Vector3d offset(0.02, -0.01, 0.05), offset_rpy(0.2, -0.4, 0.3), goal_p(0.3, -0.2, 0.5),
       goal_rpy(2.5, -0.5, 1.0);
   for (const Case& c : cases()) {
-    const std::string params = "{link: " + c.link + ", relative_to: '" + c.reference + "', offset: " + list(offset) +
-                               ", offset_rpy: " + list(offset_rpy) + ", goal_position: " + list(goal_p) +
-                               ", goal_rpy: " + list(goal_rpy) + "}";
+    const std::string params = "{link: " + c.link + ", relative_to: '" + c.reference + "', offset: " + test::yamlList(offset) +
+                               ", offset_rpy: " + test::yamlList(offset_rpy) + ", goal_position: " + test::yamlList(goal_p) +
+                               ", goal_rpy: " + test::yamlList(goal_rpy) + "}";
     const auto map = test::mapFromYaml("map/frame_pose", params, test::robotRoot(*c.robot), c.robot);
     REQUIRE(map->outputDim() == 6);
     for (int trial = 0; trial < 10; ++trial) {
@@ -182,8 +175,8 @@ void reach(const Reach& r) {
       "robot:\n  urdf: " + test::sourcePath("robots/" + r.robot) + "\n  q0: " + r.q0 + "\n"
       "tree:\n"
       "  pose:\n    type: map/frame_pose\n"
-      "    params: {link: " + r.link + ", relative_to: '" + r.reference + "', goal_position: " + list(r.position) +
-      ", goal_quaternion: " + list(Eigen::Vector4d(quaternion.w(), quaternion.x(), quaternion.y(), quaternion.z())) +
+      "    params: {link: " + r.link + ", relative_to: '" + r.reference + "', goal_position: " + test::yamlList(r.position) +
+      ", goal_quaternion: " + test::yamlList(Eigen::Vector4d(quaternion.w(), quaternion.x(), quaternion.y(), quaternion.z())) +
       "}\n"
       "    children:\n"
       "      reach: {type: rmp/spring_damper, params: {goal: [0, 0, 0, 0, 0, 0], k_p: 16, k_d: 8, metric: 10}}\n" +
