@@ -1,6 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages rmpkit needs that are not installed yet (nothing if all are there).
+#   tools/install_dependencies.sh           what building and running rmpkit needs (tools/run_main.sh)
+#   tools/install_dependencies.sh --tests   also what the test command needs (tools/run_tests.sh)
 set -euo pipefail
+
+tests=0
+for arg in "$@"; do
+  case "$arg" in
+    --tests) tests=1 ;;
+    *) echo "usage: tools/install_dependencies.sh [--tests]" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   cmake make g++ pkg-config
@@ -11,6 +21,11 @@ packages=(
   python3-matplotlib     # rmpkit plot: the figures of runs and studies (tools/rmpkit_plot.py)
   liborocos-kdl-dev      # tests only: an independent kinematics oracle
 )
+if [[ $tests -eq 1 ]]; then
+  # The sanitizer build and the fuzzer: clang, and its sanitizer and libFuzzer runtimes (only a Recommends of
+  # clang, which --no-install-recommends below leaves out).
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for package in "${packages[@]}"; do

@@ -16,7 +16,7 @@ for arg in "$@"; do
   esac
 done
 
-tools/install_dependencies.sh
+tools/install_dependencies.sh --tests
 jobs=$(nproc)
 root=$(pwd)
 
