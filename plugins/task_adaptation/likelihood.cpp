@@ -11,30 +11,58 @@
 namespace rmpkit::plugins {
 
 namespace {
-// aᵀMb by rows, as plain loops: M * b would make a temporary on the heap, and Eigen's strided row dot products cost
-// more than the few multiplications of a 2 × 2 or 3 × 3 metric.
-double form(const Eigen::Ref<const Eigen::MatrixXd>& M, const Eigen::Ref<const Eigen::VectorXd>& a,
-            const Eigen::Ref<const Eigen::VectorXd>& b) {
-  const Eigen::Index n = M.rows();
-  double sum = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double row = 0.0;
-    for (Eigen::Index j = 0; j < n; ++j) row += M(i, j) * b[j];
-    sum += a[i] * row;
+// The quadratic forms dᵀMd, vᵀMv and vᵀMd (M symmetric: vᵀMd = dᵀMv) in one pass over M, column by column (M is
+// column-major), into registers. N > 0 is the dimension fixed at compile time, so that the 1–3-dimensional task
+// spaces of the mission leaves get unrolled loops; N = 0 reads it from n.
+struct QuadraticForms {
+  double dd = 0.0, vv = 0.0, vd = 0.0;
+};
+
+template <int N>
+QuadraticForms quadraticForms(const double* M, Eigen::Index stride, const double* d, const double* v, Eigen::Index n) {
+  const Eigen::Index size = N > 0 ? N : n;
+  QuadraticForms q;
+  for (Eigen::Index j = 0; j < size; ++j) {
+    double Md = 0.0, Mv = 0.0;  // row j of M times d and v, read as column j (symmetry)
+    const double* column = M + j * stride;
+    for (Eigen::Index i = 0; i < size; ++i) Md += column[i] * d[i], Mv += column[i] * v[i];
+    q.dd += d[j] * Md;
+    q.vv += v[j] * Mv;
+    q.vd += v[j] * Md;
   }
-  return sum;
+  return q;
+}
+
+QuadraticForms quadraticForms(const Eigen::MatrixXd& M, const Eigen::VectorXd& d,
+                              const Eigen::VectorXd& v) {
+  const double* m = M.data();
+  const Eigen::Index stride = M.rows(), n = M.rows();
+  switch (n) {
+    case 1: return quadraticForms<1>(m, stride, d.data(), v.data(), n);
+    case 2: return quadraticForms<2>(m, stride, d.data(), v.data(), n);
+    case 3: return quadraticForms<3>(m, stride, d.data(), v.data(), n);
+    default: return quadraticForms<0>(m, stride, d.data(), v.data(), n);
+  }
 }
 }  // namespace
 
-double largestEigenvalue(const Eigen::Ref<const Eigen::MatrixXd>& M, Eigen::MatrixXd& scratch, Eigen::MatrixXd& vectors,
+double largestEigenvalue(const Eigen::MatrixXd& M, Eigen::MatrixXd& scratch, Eigen::MatrixXd& vectors,
                          Eigen::VectorXd& values) {
-  switch (M.rows()) {
-    case 1:
-      return M(0, 0);
+  const Eigen::Index n = M.rows();
+  // A diagonal metric (the m I of most targets, damping): its largest diagonal entry, exactly and cheaply.
+  bool diagonal = true;
+  for (Eigen::Index j = 0; j < n && diagonal; ++j)
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (i != j && M(i, j) != 0.0) {
+        diagonal = false;
+        break;
+      }
+  if (diagonal && n > 0) return M.diagonal().maxCoeff();
+  switch (n) {
     case 2: {
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver;
-      solver.computeDirect(Eigen::Matrix2d(M), Eigen::EigenvaluesOnly);
-      return solver.eigenvalues()[1];
+      // (a + c)/2 + √(((a − c)/2)² + b²): no cancellation for a symmetric PSD M, where both terms are ≥ 0.
+      const double mean = 0.5 * (M(0, 0) + M(1, 1)), half_gap = 0.5 * (M(0, 0) - M(1, 1)), b = 0.5 * (M(0, 1) + M(1, 0));
+      return mean + std::sqrt(half_gap * half_gap + b * b);
     }
     case 3: {
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
@@ -48,27 +76,18 @@ double largestEigenvalue(const Eigen::Ref<const Eigen::MatrixXd>& M, Eigen::Matr
   }
 }
 
-double awayFromOptimum(const Eigen::Ref<const Eigen::MatrixXd>& M, double lambda_max,
-                       const Eigen::Ref<const Eigen::VectorXd>& d, double goal_radius, double epsilon) {
-  const double shaped = lambda_max > epsilon ? form(M, d, d) / lambda_max : 0.0;
+double awayFromOptimum(const Eigen::MatrixXd& M, double lambda_max,
+                       const Eigen::VectorXd& d, double goal_radius, double epsilon) {
+  const double shaped = lambda_max > epsilon ? quadraticForms(M, d, d).dd / lambda_max : 0.0;
   return -std::expm1(-0.5 * shaped / (goal_radius * goal_radius));
 }
 
-TaskLikelihood taskLikelihood(const Eigen::Ref<const Eigen::MatrixXd>& M, double lambda_max,
-                              const Eigen::Ref<const Eigen::VectorXd>& d, const Eigen::Ref<const Eigen::VectorXd>& v,
+TaskLikelihood taskLikelihood(const Eigen::MatrixXd& M, double lambda_max,
+                              const Eigen::VectorXd& d, const Eigen::VectorXd& v,
                               const LikelihoodParams& params) {
   TaskLikelihood result;
   const double T = params.horizon;
-  // dᵀMd, vᵀMv and vᵀMd in one pass over M (symmetric: vᵀMd = dᵀMv).
-  double dd = 0.0, vv = 0.0, vd = 0.0;
-  const Eigen::Index n = M.rows();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double Md = 0.0, Mv = 0.0;
-    for (Eigen::Index j = 0; j < n; ++j) Md += M(i, j) * d[j], Mv += M(i, j) * v[j];
-    dd += d[i] * Md;
-    vv += v[i] * Mv;
-    vd += v[i] * Md;
-  }
+  const auto [dd, vv, vd] = quadraticForms(M, d, v);
   const double norm_d = std::sqrt(std::max(dd, 0.0)), norm_v = std::sqrt(std::max(vv, 0.0));
   if (norm_v > params.epsilon) {
     const double after = std::sqrt(std::max(dd - 2.0 * T * vd + T * T * vv, 0.0));  // ‖d − T v‖_M

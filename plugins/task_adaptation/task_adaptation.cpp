@@ -43,7 +43,10 @@ struct State : Workspace {
   Eigen::VectorXd operator_part;                // K u_H
   std::vector<double> away, lambda_max;         // per leaf: w (0 at the optimum; leaders only) and λ_max(M)
   std::vector<char> valid;                      // per leaf: evaluated this step
-  std::vector<Eigen::VectorXd> way, velocity, push;  // d_i, v_i, B_i K u_H per leaf
+  std::vector<int> members, group_begin;        // leaf indices by group (tree order within), and where each group starts
+  std::vector<int> group_next;                  // scratch of formGroups()
+  std::vector<Eigen::VectorXd> way, velocity;   // d_i, v_i per leaf
+  std::vector<Eigen::VectorXd> desired_root_velocity;  // per group: J_H⁺ (w ḣ_R + K u_H), nv
   Eigen::VectorXd h_scratch;                    // d_H: the right-hand side of a solve with J_H J_Hᵀ
   Eigen::VectorXd robot_push, robot_motion;     // nv: J_H⁺ K u_H and J_H⁺ ḣ_R
   std::vector<Eigen::MatrixXd> metric_copy, eigenvectors;  // per leaf: scratch of largestEigenvalue() above 3 × 3
@@ -51,20 +54,32 @@ struct State : Workspace {
   std::vector<std::uint64_t> support;           // per leaf: the H coordinates its space depends on
 };
 
-// y = A x and z = A w in one pass, row by row into registers: for the 2 × 6 to 3 × 7 root Jacobians Eigen's general
-// matrix-vector kernel, or column updates through memory, cost several times the multiplications themselves.
-void multiplyTwo(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, const Eigen::VectorXd& w, Eigen::VectorXd& y,
-                 Eigen::VectorXd& z) {
-  const Eigen::Index rows = A.rows(), cols = A.cols();
-  for (Eigen::Index i = 0; i < rows; ++i) {
-    double ax = 0.0, aw = 0.0;
-    for (Eigen::Index j = 0; j < cols; ++j) {
-      const double a = A(i, j);
-      ax += a * x[j];
-      aw += a * w[j];
+// y = A x for a column-major A with R rows (R = 0: A.rows()), into register accumulators: for the 1–3-row root
+// Jacobians, Eigen's general matrix-vector kernel, or updates of y through memory, cost several times the
+// multiplications themselves.
+template <int R>
+void multiplyInto(const double* a, Eigen::Index rows, Eigen::Index cols, const double* x, double* y) {
+  constexpr int kFixed = R > 0 ? R : 1;
+  if constexpr (R > 0) {
+    double sum[kFixed] = {};
+    for (Eigen::Index j = 0; j < cols; ++j, a += R)
+      for (int i = 0; i < R; ++i) sum[i] += a[i] * x[j];
+    for (int i = 0; i < R; ++i) y[i] = sum[i];
+  } else {
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      double sum = 0.0;
+      for (Eigen::Index j = 0; j < cols; ++j) sum += a[i + j * rows] * x[j];
+      y[i] = sum;
     }
-    y[i] = ax;
-    z[i] = aw;
+  }
+}
+
+void multiply(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  switch (A.rows()) {
+    case 1: return multiplyInto<1>(A.data(), 1, A.cols(), x.data(), y.data());
+    case 2: return multiplyInto<2>(A.data(), 2, A.cols(), x.data(), y.data());
+    case 3: return multiplyInto<3>(A.data(), 3, A.cols(), x.data(), y.data());
+    default: return multiplyInto<0>(A.data(), A.rows(), A.cols(), x.data(), y.data());
   }
 }
 
@@ -95,7 +110,28 @@ void formGroups(State& s) {
     else s.group[i] = s.group[static_cast<std::size_t>(r)];
   }
   for (std::size_t g = 0; g < n; ++g) s.leader[g] = -1;
+  // Members by group, in tree order within each group (a counting sort).
+  for (std::size_t g = 0; g <= n; ++g) s.group_begin[g] = 0;
+  for (std::size_t i = 0; i < n; ++i) ++s.group_begin[static_cast<std::size_t>(s.group[i]) + 1];
+  for (std::size_t g = 0; g < n; ++g) s.group_begin[g + 1] += s.group_begin[g];
+  std::vector<int>& next = s.group_next;  // per group: where its next member goes
+  for (std::size_t g = 0; g < n; ++g) next[g] = s.group_begin[g];
+  for (std::size_t i = 0; i < n; ++i) s.members[static_cast<std::size_t>(next[static_cast<std::size_t>(s.group[i])]++)] = static_cast<int>(i);
   s.grouped = true;
+}
+
+// The way d_i to member i's goal and its metric's λ_max; false (and not valid) if it is left out this step.
+bool evaluateMember(State& s, const AdapterInput& in, std::size_t i) {
+  const NodeId leaf = s.leaves[i];
+  s.valid[i] = 0;
+  if (in.data.status(leaf) != NodeStatus::Active) return false;  // left out this step: keep its last likelihood
+  const TreeNode& node = in.tree.nodes()[static_cast<std::size_t>(leaf)];
+  const LeafInput leaf_in{in.data.x(node.parent), in.data.xd(node.parent), in.t, in.data.kinematics()};
+  if (!node.leaf->goalDisplacement(leaf_in, s.way[i]) || !s.way[i].allFinite()) return false;
+  s.lambda_max[i] = largestEigenvalue(in.data.M(leaf), s.metric_copy[i], s.eigenvectors[i], s.eigenvalues[i]);
+  if (!std::isfinite(s.lambda_max[i])) return false;
+  s.valid[i] = 1;
+  return true;
 }
 
 }  // namespace
@@ -188,6 +224,9 @@ std::unique_ptr<Workspace> TaskAdaptation::prepare(const RmpTree& tree) const {
   const std::size_t n = state->leaves.size();
   state->kinematics = std::make_unique<InputSpaceKinematics>(tree, space_, parents);
   state->group.assign(n, 0);
+  state->members.assign(n, 0);
+  state->group_begin.assign(n + 1, 0);
+  state->group_next.assign(n, 0);
   state->leader.assign(n, -1);
   state->alpha.assign(n, 1.0);
   state->likelihood.assign(n, 0.5);
@@ -206,7 +245,7 @@ std::unique_ptr<Workspace> TaskAdaptation::prepare(const RmpTree& tree) const {
     const int dim = tree.nodes()[static_cast<std::size_t>(state->leaves[i])].dim;
     state->way.push_back(Eigen::VectorXd::Zero(dim));
     state->velocity.push_back(Eigen::VectorXd::Zero(dim));
-    state->push.push_back(Eigen::VectorXd::Zero(dim));
+    state->desired_root_velocity.push_back(Eigen::VectorXd::Zero(tree.rootDim()));  // groups ≤ leaves
     state->metric_copy.push_back(Eigen::MatrixXd::Zero(dim, dim));
     state->eigenvectors.push_back(Eigen::MatrixXd::Zero(dim, dim));
     state->eigenvalues.push_back(Eigen::VectorXd::Zero(dim));
@@ -242,60 +281,54 @@ bool TaskAdaptation::update(const AdapterInput& in, Eigen::Ref<Eigen::VectorXd> 
     formGroups(s);
   }
 
-  // The way d_i to each goal, the metric's largest eigenvalue and how far from its optimum each policy is.
-  for (std::size_t i = 0; i < n; ++i) {
-    const NodeId leaf = s.leaves[i];
-    s.valid[i] = 0;
-    if (in.data.status(leaf) != NodeStatus::Active) continue;  // left out this step: keep its last likelihood
-    const TreeNode& node = in.tree.nodes()[static_cast<std::size_t>(leaf)];
-    const LeafInput leaf_in{in.data.x(node.parent), in.data.xd(node.parent), in.t, in.data.kinematics()};
-    if (!node.leaf->goalDisplacement(leaf_in, s.way[i]) || !s.way[i].allFinite()) continue;
-    s.lambda_max[i] = largestEigenvalue(in.data.M(leaf), s.metric_copy[i], s.eigenvectors[i], s.eigenvalues[i]);
-    if (!std::isfinite(s.lambda_max[i])) continue;
-    // w is read for group leaders only (below); the others skip its metric norm and exponential.
-    if (s.leader[static_cast<std::size_t>(s.group[i])] == static_cast<int>(i))
-      s.away[i] = awayFromOptimum(in.data.M(leaf), s.lambda_max[i], s.way[i], goal_radius_, params_.epsilon);
-    s.valid[i] = 1;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!s.valid[i]) continue;
-    // [choice] Near the group leader's optimum the robot's own motion is that task settling (or overshooting),
-    // not a wish: ḣ_R counts with the leader's w, the operator's K u_H in full.
-    const int leader = s.leader[static_cast<std::size_t>(s.group[i])];
-    const double settle = leader >= 0 && s.valid[static_cast<std::size_t>(leader)] ? s.away[static_cast<std::size_t>(leader)] : 1.0;
-    const Eigen::MatrixXd& J = s.kinematics->rootJacobian(i);  // B_i w = J_i (J_H⁺ w)
-    multiplyTwo(J, s.robot_push, s.robot_motion, s.push[i], s.velocity[i]);
-    s.velocity[i] *= settle;
-    s.velocity[i] += s.push[i];
-    const TaskLikelihood p = taskLikelihood(in.data.M(s.leaves[i]), s.lambda_max[i], s.way[i], s.velocity[i], s.params[i]);
-    s.likelihood[i] = p.likelihood;
-    s.conditional[i] = p.conditional;
-    s.prior[i] = p.prior;
-  }
-
+  // Group by group: first the leader's way d_L and its w, since every member's desired velocity depends on it; then
+  // each member's way d_i, λ_max, desired velocity v_i and likelihood; then the group's shares and weights.
   for (int g = 0; g < s.group_count; ++g) {
+    const int* const begin = s.members.data() + s.group_begin[static_cast<std::size_t>(g)];
+    const int* const end = s.members.data() + s.group_begin[static_cast<std::size_t>(g) + 1];
+    int& leader = s.leader[static_cast<std::size_t>(g)];
+    // [choice] Near the group leader's optimum the robot's own motion is that task settling (or overshooting),
+    // not a wish: ḣ_R counts with the leader's w, the operator's K u_H in full. B_i (w ḣ_R + K u_H) = J_i c with
+    // c = J_H⁺ (w ḣ_R + K u_H) = w (J_H⁺ ḣ_R) + J_H⁺ K u_H, the same for the whole group.
+    double settle = 1.0;
+    if (leader >= 0 && evaluateMember(s, in, static_cast<std::size_t>(leader))) {
+      const std::size_t l = static_cast<std::size_t>(leader);
+      s.away[l] = awayFromOptimum(in.data.M(s.leaves[l]), s.lambda_max[l], s.way[l], goal_radius_, params_.epsilon);
+      settle = s.away[l];
+    }
+    Eigen::VectorXd& desired = s.desired_root_velocity[static_cast<std::size_t>(g)];
+    for (Eigen::Index j = 0; j < desired.size(); ++j) desired[j] = settle * s.robot_motion[j] + s.robot_push[j];
+    for (const int* m = begin; m != end; ++m) {
+      const std::size_t i = static_cast<std::size_t>(*m);
+      if (*m != leader && !evaluateMember(s, in, i)) continue;
+      if (*m == leader && !s.valid[i]) continue;
+      multiply(s.kinematics->rootJacobian(i), desired, s.velocity[i]);
+      const TaskLikelihood p = taskLikelihood(in.data.M(s.leaves[i]), s.lambda_max[i], s.way[i], s.velocity[i], s.params[i]);
+      s.likelihood[i] = p.likelihood;
+      s.conditional[i] = p.conditional;
+      s.prior[i] = p.prior;
+    }
+
     // Within the group, likelihoods as shares P̃_i = P_i / Σ P: the leader and the sharpening compare shares.
     double total = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (s.group[i] == g) total += s.likelihood[i];
-    for (std::size_t i = 0; i < n; ++i)
-      if (s.group[i] == g) s.share[i] = total > 0.0 ? s.likelihood[i] / total : 0.0;
-    int& leader = s.leader[static_cast<std::size_t>(g)];
+    for (const int* m = begin; m != end; ++m) total += s.likelihood[static_cast<std::size_t>(*m)];
     int best = -1;
-    for (std::size_t i = 0; i < n; ++i)
-      if (s.group[i] == g && (best < 0 || s.share[i] > s.share[static_cast<std::size_t>(best)])) best = static_cast<int>(i);
+    for (const int* m = begin; m != end; ++m) {
+      const std::size_t i = static_cast<std::size_t>(*m);
+      s.share[i] = total > 0.0 ? s.likelihood[i] / total : 0.0;
+      if (best < 0 || s.share[i] > s.share[static_cast<std::size_t>(best)]) best = *m;
+    }
     if (leader < 0) {
       leader = best;  // the first step: the most likely, or the heaviest where the input says nothing yet
-      for (std::size_t i = 0; i < n; ++i)
-        if (s.group[i] == g && s.alpha[i] > s.alpha[static_cast<std::size_t>(leader)] + 1e-12) leader = static_cast<int>(i);
+      for (const int* m = begin; m != end; ++m)
+        if (s.alpha[static_cast<std::size_t>(*m)] > s.alpha[static_cast<std::size_t>(leader)] + 1e-12) leader = *m;
     } else if (s.share[static_cast<std::size_t>(best)] > s.share[static_cast<std::size_t>(leader)] + hysteresis_) {
       leader = best;
     }
     const double p_leader = s.share[static_cast<std::size_t>(leader)];
-    for (std::size_t i = 0; i < n; ++i) {
-      if (s.group[i] != g) continue;
-      const double target = targetWeight(sharpening_, static_cast<int>(i) == leader, s.share[i], p_leader,
-                                         hysteresis_, temperature_, exponent_);
+    for (const int* m = begin; m != end; ++m) {
+      const std::size_t i = static_cast<std::size_t>(*m);
+      const double target = targetWeight(sharpening_, *m == leader, s.share[i], p_leader, hysteresis_, temperature_, exponent_);
       s.alpha[i] = std::clamp(s.alpha[i] + rate_ * in.dt * (target - s.alpha[i]), alpha_min_, 1.0);
       weights[s.leaves[i]] = s.alpha[i];
     }

@@ -190,6 +190,8 @@ TEST_CASE("the largest eigenvalue of a metric: closed forms up to 3 x 3 agree wi
       if (trial % 4 == 1) M = 3.0 * Eigen::MatrixXd::Identity(n, n);                  // isotropic: all equal
       if (trial % 4 == 2) M.col(0).setZero(), M.row(0).setZero();                      // singular
       if (trial % 4 == 3) M = A.col(0) * A.col(0).transpose() + 1e-3 * Eigen::MatrixXd::Identity(n, n);  // rank 1 + δI
+      if (trial % 8 == 4) M = Eigen::MatrixXd(M.diagonal().asDiagonal());                                 // diagonal, unequal
+      if (trial % 8 == 6) M(n - 1, 0) = M(0, n - 1) = n > 1 ? 0.5 : M(0, 0);                              // one coupling
       jacobi_scratch = M;
       REQUIRE(symmetricEigenInPlace(jacobi_scratch, jacobi_vectors, jacobi_values) >= 0);
       const double expected = jacobi_values.maxCoeff();

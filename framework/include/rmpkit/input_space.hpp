@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "rmpkit/tree.hpp"
@@ -50,8 +49,9 @@ class InputSpaceKinematics {
   const Eigen::MatrixXd& jacobian() const { return J_H_; }
   /// B_k = ∂x_k/∂h = J_k J_H⁺ for the k-th node given to the constructor (dim_k x d_H).
   const Eigen::MatrixXd& B(std::size_t k) const { return B_[k]; }
-  /// Root Jacobian J_k = ∂x_k/∂v of the k-th node given to the constructor (dim_k x nv).
-  const Eigen::MatrixXd& rootJacobian(std::size_t k) const { return root_J_[static_cast<std::size_t>(nodes_[k])]; }
+  /// Root Jacobian J_k = ∂x_k/∂v of the k-th node given to the constructor (dim_k x nv). For a child of the root it
+  /// is that node's J in the TreeData of the last update, not a copy: valid while that TreeData is.
+  const Eigen::MatrixXd& rootJacobian(std::size_t k) const { return *root_J_of_[static_cast<std::size_t>(nodes_[k])]; }
   /// The nodes given to the constructor.
   const std::vector<NodeId>& nodes() const { return nodes_; }
 
@@ -60,10 +60,12 @@ class InputSpaceKinematics {
   const InputSpace& space_;
   std::vector<NodeId> nodes_;
   std::vector<char> needed_;               // per tree node: its root Jacobian is computed
-  std::vector<Eigen::MatrixXd> root_J_;    // per tree node (empty where not needed)
+  std::vector<Eigen::MatrixXd> root_J_;    // per tree node below a task map (empty where not needed)
+  std::vector<const Eigen::MatrixXd*> root_J_of_;  // per needed node: root_J_[n], or the TreeData's J for the root's children
   Eigen::VectorXd h_, hd_;
   Eigen::MatrixXd J_H_, gram_, J_H_pinv_, solved_;
-  std::unique_ptr<Eigen::LLT<Eigen::MatrixXd>> llt_;  // by pointer: see TreeData
+  Eigen::VectorXd inverse_diagonal_;       // 1 / L(i, i) of that factor
+  bool factored_ = false;                  // gram_ holds the Cholesky factor of J_H J_Hᵀ + εI (lower triangle)
   std::vector<Eigen::MatrixXd> B_;
 };
 
