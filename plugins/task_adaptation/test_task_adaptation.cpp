@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/LU>
 #include <catch2/catch.hpp>
 
 #include "likelihood.hpp"
@@ -225,6 +226,46 @@ TEST_CASE("J_H⁺ w from the factor alone equals the pseudo-inverse's product, a
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     CHECK(factor_only.rootJacobian(k) == loop.data.J(nodes[k]));  // maps below the root: J_root = J
     CHECK(test::relativelyClose(factor_only.rootJacobian(k) * y, full.B(k) * w, 1e-12));
+  }
+}
+
+TEST_CASE("on a 6-D input manifold of the Panda, J_H⁺ w and B_k agree with an independent pseudo-inverse", "[task_adaptation]") {
+  // d_H = 6 exercises every loop of the Cholesky factor and its solves (the planar case above has d_H = 2).
+  Loop loop("robot:\n  urdf: " + test::sourcePath("robots/panda/panda.urdf") +
+            "\n  q0: [0.2, -0.5, 0.1, -2.0, 0.1, 1.6, 0.7]\n  qd0: [0.1, -0.2, 0.3, 0.1, -0.1, 0.2, 0.3]\n"
+            "tree:\n"
+            "  hand:\n    type: map/link_point\n    params: {link: panda_hand_tcp}\n    children:\n"
+            "      reach: {type: rmp/position_target, mission: true, params: {goal: [0.4, 0.2, 0.5]}}\n"
+            "  heading:\n    type: map/frame_orientation\n    params: {link: panda_hand_tcp, goal_rpy: [3.1, 0.1, 0.2]}\n"
+            "    children:\n      turn: {type: rmp/orientation_target, mission: true}\n"
+            "  calm: {type: rmp/damping}\n"
+            "input_space: {nodes: [/tree/hand, /tree/heading], scale: [0.3, 0.3, 0.3, 0.5, 0.5, 0.5]}\n"
+            "adapter: {type: adapter/task_adaptation}\n"
+            "simulation: {duration: 1.0, dt: 0.002}\n");
+  loop.step();
+  const RmpTree& tree = *loop.experiment.tree;
+  const std::vector<NodeId> nodes{loop.id("/tree/hand"), loop.id("/tree/heading")};
+  InputSpaceKinematics kinematics(tree, *loop.experiment.input_space, nodes);
+  REQUIRE(kinematics.update(loop.data));
+  const Eigen::MatrixXd& J = kinematics.jacobian();
+  REQUIRE(J.rows() == 6);
+  REQUIRE(J.cols() == 7);
+  const Eigen::MatrixXd gram = J * J.transpose();
+  const Eigen::MatrixXd regularised = gram + 1e-10 * (1.0 + gram.diagonal().maxCoeff()) * Eigen::MatrixXd::Identity(6, 6);
+  const Eigen::MatrixXd pinv = J.transpose() * regularised.fullPivLu().inverse();
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd w(6), scratch(6), y(7);
+    for (int i = 0; i < 6; ++i) w[i] = normal(rng);
+    scratch = w;
+    kinematics.pseudoInverseTimes(scratch, y);
+    CHECK(test::relativelyClose(y, pinv * w, 1e-10));
+    CHECK(test::relativelyClose(J * y, w, 1e-8));  // J_H has full rank here: J_H J_H⁺ = I up to the regularisation
+  }
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    CHECK(kinematics.rootJacobian(k) == loop.data.J(nodes[k]));
+    CHECK(test::relativelyClose(kinematics.B(k), loop.data.J(nodes[k]) * pinv, 1e-10));
   }
 }
 
