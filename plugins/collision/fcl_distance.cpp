@@ -1,4 +1,18 @@
 // Narrow FCL headers only: fcl/fcl.h costs seconds per translation unit.
+//
+// No heap allocation per query. FCL 0.7's top-level calls allocate (found with gdb, malloc after warm-up):
+// - fcl::distance, primitive against mesh: 2, both in computeBV(primitive, tf2, node.model2_bv) of
+//   setupMeshShapeDistanceOrientedNode (mesh_shape_distance_traversal_node-inl.h:405): the std::vector returned by
+//   getBoundVertices (e.g. cylinder-inl.h:100) and the one in getRadiusAndOriginAndRectangleSize
+//   (math/geometry-inl.h:729, through RSS fitn). Two primitives, or two meshes: none.
+// - fcl::collide, overlapping primitives: the std::vector of contact points of
+//   ShapeCollisionTraversalNode::leafTesting (shape_collision_traversal_node-inl.h:79), 1; GJK/EPA pairs also
+//   EPA's two stores (EPA::initialize, epa-inl.h:116-117), 3 in all; box-box the local vector of
+//   boxBoxIntersect (box_box-inl.h:861) too, 4 in all.
+// So here: primitive-mesh builds FCL's own traversal node, with the primitive's OBBRSS fitted once in its own
+// frame and moved to the world; an overlap calls FCL's narrow-phase routines (GJKSolver_indep::shapeIntersect,
+// boxBox2, or GJK then an EPA kept in FclScratch) into a contact vector reserved in FclScratch.
+// fclDistanceReference keeps the top-level calls, for the tests that compare the two.
 #include "fcl_distance.hpp"
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -6,29 +20,53 @@
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/geometry/shape/utility.h>
 #include <fcl/math/bv/OBBRSS.h>
+#include <fcl/math/bv/utility.h>
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/contact_point.h>
+#include <fcl/narrowphase/detail/convexity_based_algorithm/epa.h>
+#include <fcl/narrowphase/detail/convexity_based_algorithm/gjk.h>
+#include <fcl/narrowphase/detail/convexity_based_algorithm/minkowski_diff.h>
+#include <fcl/narrowphase/detail/gjk_solver_indep.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/box_box.h>
+#include <fcl/narrowphase/detail/traversal/collision_node.h>
+#include <fcl/narrowphase/detail/traversal/distance/mesh_shape_distance_traversal_node.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <cmath>
+#include <type_traits>
+#include <vector>
 
 #include <rmpkit/errors.hpp>
 
 namespace rmpkit::collision {
 
+using Solver = fcl::detail::GJKSolver_indep<double>;
+
 struct FclObject::Impl {
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  Shape::Kind kind = Shape::Kind::Sphere;
   bool is_mesh = false;
+  fcl::OBBRSSd local_bv;  ///< a primitive's bounding volume in its own frame (what FCL fits in the world frame)
 };
 
 struct FclScratch::Impl {
   fcl::DistanceRequestd request;
   fcl::DistanceResultd result;
   fcl::CollisionRequestd collision_request;
-  fcl::CollisionResultd collision_result;
+  fcl::CollisionResultd collision_result;  ///< fclDistanceReference only
+  std::vector<fcl::ContactPointd> contacts;
+  /// One EPA for every overlap, with the sizes and tolerance that fcl::collide gives the one it makes per query
+  /// (GJKSolver_indep's defaults, epa_tolerance = the request's gjk_tolerance); EPA::evaluate resets it.
+  fcl::detail::EPA<double> epa;
+  Impl()
+      : epa(Solver().epa_max_face_num, Solver().epa_max_vertex_num, Solver().epa_max_iterations,
+            collision_request.gjk_tolerance) {}
 };
 
 FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
+  impl_->kind = shape.kind;
   switch (shape.kind) {
     case Shape::Kind::Sphere: impl_->geometry = std::make_shared<fcl::Sphered>(shape.radius); break;
     case Shape::Kind::Capsule:
@@ -54,6 +92,14 @@ FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
     case Shape::Kind::Plane: throw Error("a half-space is handled without FCL");
   }
   impl_->geometry->computeLocalAABB();
+  const fcl::Transform3d identity = fcl::Transform3d::Identity();
+  switch (shape.kind) {
+    case Shape::Kind::Sphere: fcl::computeBV(static_cast<const fcl::Sphered&>(*impl_->geometry), identity, impl_->local_bv); break;
+    case Shape::Kind::Capsule: fcl::computeBV(static_cast<const fcl::Capsuled&>(*impl_->geometry), identity, impl_->local_bv); break;
+    case Shape::Kind::Cylinder: fcl::computeBV(static_cast<const fcl::Cylinderd&>(*impl_->geometry), identity, impl_->local_bv); break;
+    case Shape::Kind::Box: fcl::computeBV(static_cast<const fcl::Boxd&>(*impl_->geometry), identity, impl_->local_bv); break;
+    default: break;
+  }
 }
 
 FclObject::~FclObject() = default;
@@ -69,6 +115,7 @@ FclScratch::FclScratch() : impl_(std::make_unique<Impl>()) {
   impl_->collision_request.num_max_contacts = 1;
   impl_->collision_request.enable_contact = true;
   impl_->collision_request.gjk_solver_type = fcl::GST_INDEP;
+  impl_->contacts.reserve(8);  // boxBox2 gives at most 4, GJK/EPA and the sphere routines 1
 }
 
 FclScratch::~FclScratch() = default;
@@ -80,10 +127,112 @@ fcl::Transform3d transform(const Pose& pose) {
   tf.translation() = pose.t;
   return tf;
 }
-}  // namespace
 
-bool fclDistance(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pose& pose_b, FclScratch& scratch,
-                 PairGeometry& out) {
+/// Calls f with the object's primitive as its FCL type.
+template <typename F>
+void withPrimitive(const FclObject::Impl& o, F&& f) {
+  switch (o.kind) {
+    case Shape::Kind::Sphere: f(static_cast<const fcl::Sphered&>(*o.geometry)); break;
+    case Shape::Kind::Capsule: f(static_cast<const fcl::Capsuled&>(*o.geometry)); break;
+    case Shape::Kind::Cylinder: f(static_cast<const fcl::Cylinderd&>(*o.geometry)); break;
+    case Shape::Kind::Box: f(static_cast<const fcl::Boxd&>(*o.geometry)); break;
+    default: throw Error("not an FCL primitive");  // never: meshes and planes do not come here
+  }
+}
+
+/// fcl::distance of a mesh (first) and a primitive, as FCL 0.7 computes it (distance-inl.h: a GJKSolver_indep with
+/// gjk_tolerance = distance_tolerance; distance_func_matrix-inl.h orientedBVHShapeDistance;
+/// mesh_shape_distance_traversal_node-inl.h setupMeshShapeDistanceOrientedNode, then detail::distance), except the
+/// primitive's OBBRSS: FCL fits it to the primitive's bound vertices in the world frame each query (two
+/// std::vector), here it is the fit in the primitive's frame, made once, moved to the world. Both enclose the
+/// primitive; the bounding volume only prunes and orders the triangles tested.
+template <typename Primitive>
+double meshPrimitiveDistance(const fcl::BVHModel<fcl::OBBRSSd>& mesh, const fcl::Transform3d& tf_mesh,
+                             const Primitive& primitive, const fcl::OBBRSSd& local_bv, const fcl::Transform3d& tf_primitive,
+                             const fcl::DistanceRequestd& request, fcl::DistanceResultd& result) {
+  if (request.isSatisfied(result)) return result.min_distance;
+  Solver solver;
+  solver.gjk_tolerance = request.distance_tolerance;
+  fcl::detail::MeshShapeDistanceTraversalNodeOBBRSS<Primitive, Solver> node;
+  node.request = request;
+  node.result = &result;
+  node.model1 = &mesh;
+  node.tf1 = tf_mesh;
+  node.model2 = &primitive;
+  node.tf2 = tf_primitive;
+  node.nsolver = &solver;
+  fcl::convertBV(local_bv.obb, tf_primitive, node.model2_bv.obb);
+  fcl::convertBV(local_bv.rss, tf_primitive, node.model2_bv.rss);
+  node.vertices = mesh.vertices;
+  node.tri_indices = mesh.tri_indices;
+  fcl::detail::distance(&node);
+  return result.min_distance;
+}
+
+/// The pairs of our primitives that GJKSolver_indep::shapeIntersect answers by a routine of its own
+/// (gjk_solver_indep-inl.h: FCL_GJK_INDEP_SHAPE_INTERSECT and _SHAPE_SHAPE_INTERSECT); the others by GJK and EPA.
+template <typename A, typename B, typename X, typename Y>
+constexpr bool kIsPair = std::is_same_v<A, X> && std::is_same_v<B, Y>;
+template <typename A, typename B>
+constexpr bool kOwnRoutine =
+    kIsPair<A, B, fcl::Sphered, fcl::Sphered> || kIsPair<A, B, fcl::Sphered, fcl::Capsuled> ||
+    kIsPair<A, B, fcl::Capsuled, fcl::Sphered> || kIsPair<A, B, fcl::Sphered, fcl::Boxd> ||
+    kIsPair<A, B, fcl::Boxd, fcl::Sphered> || kIsPair<A, B, fcl::Sphered, fcl::Cylinderd> ||
+    kIsPair<A, B, fcl::Cylinderd, fcl::Sphered>;
+
+/// GJKSolver_indep::shapeIntersect(s1, tf1, s2, tf2, &contacts), as fcl::collide calls it (collision-inl.h:
+/// gjk_tolerance = epa_tolerance = the request's gjk_tolerance; ShapeShapeCollide: the cached guess enabled, at its
+/// initial value), without its allocations: the contacts go to a reserved vector; box-box calls boxBox2 as
+/// boxBoxIntersect does, without its local vector; GJK/EPA pairs run ShapeIntersectIndepImpl::run's steps with
+/// the EPA of FclScratch instead of a new one.
+template <typename A, typename B>
+bool intersect(const A& s1, const fcl::Transform3d& tf1, const B& s2, const fcl::Transform3d& tf2,
+               FclScratch::Impl& s) {
+  Solver solver;
+  solver.gjk_tolerance = s.collision_request.gjk_tolerance;
+  solver.epa_tolerance = s.collision_request.gjk_tolerance;
+  solver.enableCachedGuess(true);
+  s.contacts.clear();
+  if constexpr (std::is_same_v<A, fcl::Boxd> && std::is_same_v<B, fcl::Boxd>) {
+    int return_code = 0;
+    Eigen::Vector3d normal;
+    double depth = 0.0;
+    fcl::detail::boxBox2(s1.side, tf1, s2.side, tf2, normal, &depth, &return_code, 4, s.contacts);
+    return return_code != 0;
+  } else if constexpr (kOwnRoutine<A, B>) {
+    return solver.shapeIntersect(s1, tf1, s2, tf2, &s.contacts);
+  } else {
+    using GJK = fcl::detail::GJK<double>;
+    using EPA = fcl::detail::EPA<double>;
+    Eigen::Vector3d guess(1, 0, 0);
+    if (solver.enable_cached_guess) guess = solver.cached_guess;
+    fcl::detail::MinkowskiDiff<double> shape;
+    shape.shapes[0] = &s1;
+    shape.shapes[1] = &s2;
+    shape.toshape1.noalias() = tf2.linear().transpose() * tf1.linear();
+    shape.toshape0 = tf1.inverse(Eigen::Isometry) * tf2;
+    GJK gjk(solver.gjk_max_iterations, solver.gjk_tolerance);
+    if (gjk.evaluate(shape, -guess) != GJK::Inside) return false;
+    if (s.epa.evaluate(gjk, -guess) == EPA::Failed) return false;
+    Eigen::Vector3d w0 = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < s.epa.result.rank; ++i)
+      w0.noalias() += shape.support(s.epa.result.c[i]->d, 0) * s.epa.result.p[i];
+    s.contacts.emplace_back(s.epa.normal, tf1 * (w0 - s.epa.normal * (s.epa.depth * 0.5)), -s.epa.depth);
+    return true;
+  }
+}
+
+/// The contact that fcl::collide keeps with num_max_contacts = 1 (ShapeCollisionTraversalNode::leafTesting: the
+/// first of the deepest), or null when there is none.
+const fcl::ContactPointd* deepest(const std::vector<fcl::ContactPointd>& contacts) {
+  const fcl::ContactPointd* best = nullptr;
+  for (const auto& c : contacts)
+    if (!best || best->penetration_depth < c.penetration_depth) best = &c;
+  return best;
+}
+
+bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pose& pose_b, FclScratch& scratch,
+           PairGeometry& out, bool reference) {
   auto& s = scratch.impl();
   s.result.clear();
   const bool mesh = a.impl().is_mesh || b.impl().is_mesh;
@@ -94,8 +243,17 @@ bool fclDistance(const FclObject& a, const Pose& pose_a, const FclObject& b, con
   const FclObject& second = swap ? a : b;
   const Pose& pose_first = swap ? pose_b : pose_a;
   const Pose& pose_second = swap ? pose_a : pose_b;
-  const double d = fcl::distance(first.impl().geometry.get(), transform(pose_first), second.impl().geometry.get(),
-                                 transform(pose_second), s.request, s.result);
+  const fcl::Transform3d tf_first = transform(pose_first), tf_second = transform(pose_second);
+  double d = 0.0;
+  if (!reference && first.impl().is_mesh && !second.impl().is_mesh) {
+    const auto& model = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(*first.impl().geometry);
+    withPrimitive(second.impl(), [&](const auto& primitive) {
+      d = meshPrimitiveDistance(model, tf_first, primitive, second.impl().local_bv, tf_second, s.request, s.result);
+    });
+  } else {
+    d = fcl::distance(first.impl().geometry.get(), tf_first, second.impl().geometry.get(), tf_second, s.request,
+                      s.result);
+  }
   out.H.setZero();
   out.free_count = 0;
   out.exact = false;
@@ -107,19 +265,34 @@ bool fclDistance(const FclObject& a, const Pose& pose_a, const FclObject& b, con
   }
   if (d < 0.0) {
     // Overlapping primitives: depth and normal from a collision query (its normal points from a to b).
-    s.collision_result.clear();
-    fcl::collide(a.impl().geometry.get(), transform(pose_a), b.impl().geometry.get(), transform(pose_b),
-                 s.collision_request, s.collision_result);
-    if (s.collision_result.numContacts() == 0) {  // touching: distance 0, keep the last normal
+    const fcl::Transform3d tf_a = transform(pose_a), tf_b = transform(pose_b);
+    const fcl::ContactPointd* contact = nullptr;
+    fcl::ContactPointd reference_contact;
+    if (reference) {
+      s.collision_result.clear();
+      fcl::collide(a.impl().geometry.get(), tf_a, b.impl().geometry.get(), tf_b, s.collision_request,
+                   s.collision_result);
+      if (s.collision_result.numContacts() > 0) {
+        const auto& c = s.collision_result.getContact(0);
+        reference_contact = fcl::ContactPointd(c.normal, c.pos, c.penetration_depth);
+        contact = &reference_contact;
+      }
+    } else {
+      bool hit = false;
+      withPrimitive(a.impl(), [&](const auto& sa) {
+        withPrimitive(b.impl(), [&](const auto& sb) { hit = intersect(sa, tf_a, sb, tf_b, s); });
+      });
+      if (hit) contact = deepest(s.contacts);
+    }
+    if (!contact) {  // touching: distance 0, keep the last normal
       out.distance = 0.0;
       out.c_a = out.witness_a = out.c_b = out.witness_b = 0.5 * (pose_a.t + pose_b.t);
       return true;
     }
-    const auto& contact = s.collision_result.getContact(0);
-    out.distance = -contact.penetration_depth;
-    if (contact.normal.norm() > 0.5) out.normal = -contact.normal.normalized();
-    out.c_a = out.witness_a = contact.pos;
-    out.c_b = out.witness_b = contact.pos;
+    out.distance = -contact->penetration_depth;
+    if (contact->normal.norm() > 0.5) out.normal = -contact->normal.normalized();
+    out.c_a = out.witness_a = contact->pos;
+    out.c_b = out.witness_b = contact->pos;
     return true;
   }
   Eigen::Vector3d p_first = s.result.nearest_points[0], p_second = s.result.nearest_points[1];
@@ -139,6 +312,17 @@ bool fclDistance(const FclObject& a, const Pose& pose_a, const FclObject& b, con
   out.c_a = out.witness_a;
   out.c_b = out.witness_b;
   return true;
+}
+}  // namespace
+
+bool fclDistance(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pose& pose_b, FclScratch& scratch,
+                 PairGeometry& out) {
+  return query(a, pose_a, b, pose_b, scratch, out, false);
+}
+
+bool fclDistanceReference(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pose& pose_b,
+                          FclScratch& scratch, PairGeometry& out) {
+  return query(a, pose_a, b, pose_b, scratch, out, true);
 }
 
 }  // namespace rmpkit::collision

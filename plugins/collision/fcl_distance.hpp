@@ -42,11 +42,16 @@ class FclScratch {
 
 /// Signed distance of a (world pose pose_a of its shape frame) to b by FCL (GJK, GST_INDEP; an overlap of primitives
 /// by a collision query), with witness points in the world frame and the fixed-witness Jacobian points c_a = witness_a,
-/// c_b = witness_b. out.normal must hold a fallback normal (the last one) on entry: it is kept where FCL gives
-/// none (overlapping primitives return one point for both witnesses). Returns false when FCL has no usable
-/// witness points (a mesh pair at d <= 0: FCL reports 0); out then holds distance 0, the fallback normal and
-/// the shapes' origins.
+/// c_b = witness_b; no heap allocation (FCL's lower-level calls, see fcl_distance.cpp). out.normal must hold a
+/// fallback normal (the last one) on entry: it is kept where FCL gives none (overlapping primitives return one point
+/// for both witnesses). Returns false when FCL has no usable witness points (a mesh pair at d <= 0: FCL reports 0);
+/// out then holds distance 0, the fallback normal and the shapes' origins.
 bool fclDistance(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pose& pose_b, FclScratch& scratch,
                  PairGeometry& out);
+
+/// fclDistance through FCL's top-level fcl::distance and fcl::collide, which allocate (a primitive against a mesh:
+/// 2 per query; an overlap of primitives: 1 to 4): the reference that tests compare fclDistance with.
+bool fclDistanceReference(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pose& pose_b,
+                          FclScratch& scratch, PairGeometry& out);
 
 }  // namespace rmpkit::collision

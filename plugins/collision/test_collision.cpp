@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <iomanip>
 #include <fstream>
 #include <random>
 
@@ -494,6 +495,97 @@ TEST_CASE("configuration: obstacle motions and per-link body overrides are read"
   CHECK(on6 == 0);
   CHECK(on7 == 1);
   CHECK(e.world.robot_bodies.size() == e.robot->collisionBodies().size() - 3 - 2 + 1);
+}
+
+namespace {
+/// The shapes that reach FCL: the four primitives, the cube OBJ (half size 5 cm) and the wedge STL.
+std::vector<std::pair<std::string, Shape>> fclShapes() {
+  std::vector<std::pair<std::string, Shape>> shapes;
+  Shape s;
+  s.kind = Shape::Kind::Sphere, s.radius = 0.05;
+  shapes.emplace_back("sphere", s);
+  s = Shape(), s.kind = Shape::Kind::Capsule, s.radius = 0.04, s.half_length = 0.06;
+  shapes.emplace_back("capsule", s);
+  s = Shape(), s.kind = Shape::Kind::Cylinder, s.radius = 0.05, s.half_length = 0.1;
+  shapes.emplace_back("cylinder", s);
+  s = Shape(), s.kind = Shape::Kind::Box, s.half_size = Eigen::Vector3d(0.05, 0.06, 0.07);
+  shapes.emplace_back("box", s);
+  s = Shape(), s.kind = Shape::Kind::Mesh, s.mesh = std::make_shared<const TriangleMesh>(loadMesh(cubeObj(0.05, false)));
+  shapes.emplace_back("cube mesh", s);
+  s.mesh = std::make_shared<const TriangleMesh>(loadMesh(test::sourcePath("configs/examples/meshes/wedge.stl")));
+  shapes.emplace_back("wedge mesh", s);
+  for (auto& [name, shape] : shapes) computeBound(shape);
+  return shapes;
+}
+}  // namespace
+
+TEST_CASE("fclDistance gives the answers of FCL's own fcl::distance and fcl::collide", "[collision]") {
+  // fclDistance calls FCL's traversal and narrow-phase routines itself so as not to allocate
+  // (fcl_distance.cpp); fclDistanceReference makes the top-level calls. Random poses, separated and overlapping.
+  const auto shapes = fclShapes();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), gap(0.0, 0.25);
+  FclScratch scratch, reference_scratch;
+  Shape point;
+  point.kind = Shape::Kind::Sphere, point.radius = 1e-6;
+  computeBound(point);
+  const FclObject probe(point);
+  int separated = 0, overlapping = 0, skipped = 0, bit_identical = 0;
+  for (const auto& [name_a, shape_a] : shapes)
+    for (const auto& [name_b, shape_b] : shapes) {
+      const FclObject a(shape_a), b(shape_b);
+      const bool mesh = shape_a.kind == Shape::Kind::Mesh || shape_b.kind == Shape::Kind::Mesh;
+      int differing = 0;
+      for (int trial = 0; trial < 200; ++trial) {
+        auto rotation = [&] {
+          return Eigen::AngleAxisd(3 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized()).toRotationMatrix();
+        };
+        const Pose pa{rotation(), Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 0.05};
+        const Pose pb{rotation(), pa.t + Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized() * gap(rng)};
+        if (mesh && (shape_a.kind == Shape::Kind::Sphere || shape_b.kind == Shape::Kind::Sphere)) {
+          // A sphere that cuts a mesh's surface: FCL 0.7's sphere-triangle distance returns false without
+          // setting the distance or the points, which its mesh traversal then reads (uninitialised, either way).
+          const bool sphere_a = shape_a.kind == Shape::Kind::Sphere;
+          PairGeometry centre;
+          fclDistanceReference(probe, sphere_a ? pa : pb, sphere_a ? b : a, sphere_a ? pb : pa, reference_scratch, centre);
+          if (centre.distance + point.radius < 0.05 + 1e-6) {
+            ++skipped;
+            continue;
+          }
+        }
+        PairGeometry g, r;
+        g.normal = r.normal = Eigen::Vector3d::UnitY();
+        const bool ok = fclDistance(a, pa, b, pb, scratch, g);
+        const bool ok_reference = fclDistanceReference(a, pa, b, pb, reference_scratch, r);
+        (!mesh && r.witness_a == r.witness_b ? overlapping : separated) += 1;
+        // Bit for bit, but with a mesh FCL fits the primitive's bounding volume in the world frame where here it is
+        // fitted once in the primitive's frame and moved: the traversal can then meet the nearest of two
+        // triangles that share the nearest point in another order (the points differ in the last bits).
+        const double tolerance = mesh ? 1e-12 : 0.0;
+        const bool same = ok == ok_reference && std::abs(g.distance - r.distance) <= tolerance &&
+                          (g.witness_a - r.witness_a).lpNorm<Eigen::Infinity>() <= tolerance &&
+                          (g.witness_b - r.witness_b).lpNorm<Eigen::Infinity>() <= tolerance &&
+                          (g.normal - r.normal).lpNorm<Eigen::Infinity>() <= tolerance && g.c_a == g.witness_a &&
+                          g.c_b == g.witness_b && r.c_a == r.witness_a && r.c_b == r.witness_b;
+        bit_identical += g.distance == r.distance && g.witness_a == r.witness_a && g.witness_b == r.witness_b &&
+                         g.normal == r.normal;
+        if (!same) {
+          ++differing;
+          UNSCOPED_INFO(std::setprecision(17) << name_a << " vs " << name_b << " trial " << trial << ": d " << g.distance
+                                              << " vs " << r.distance << "\n witness_a " << g.witness_a.transpose()
+                                              << "\n        vs " << r.witness_a.transpose() << "\n witness_b "
+                                              << g.witness_b.transpose() << "\n        vs " << r.witness_b.transpose()
+                                              << "\n normal " << g.normal.transpose() << " vs " << r.normal.transpose());
+        }
+      }
+      INFO(name_a << " vs " << name_b);
+      CHECK(differing == 0);
+    }
+  INFO(separated << " separated, " << overlapping << " overlapping primitives, " << skipped << " skipped, "
+                 << bit_identical << " bit for bit");
+  CHECK(separated > 4000);
+  CHECK(overlapping > 1000);
+  CHECK(bit_identical >= separated + overlapping - 10);
 }
 
 TEST_CASE("FCL queries: heap allocations per query, separated and overlapping, measured", "[collision]") {
