@@ -330,7 +330,7 @@ TEST_CASE("map/collision in an overlap: finite rows whose pullback pushes the bo
   }
 }
 
-TEST_CASE("map/collision evaluates without allocating (exact pairs, FCL pairs measured)", "[collision]") {
+TEST_CASE("map/collision evaluates without allocating, exact pairs and FCL pairs (URDF cylinders as cylinders)", "[collision]") {
   const auto robot = test::loadRobot("panda/panda.urdf");
   World world;
   for (int k = 0; k < 6; ++k)
@@ -356,9 +356,10 @@ TEST_CASE("map/collision evaluates without allocating (exact pairs, FCL pairs me
       built.map->evaluate(in, out, ws.get());
       allocations += test::stopCountingAllocations();
     }
+    // As cylinders, the self pairs and the pairs with the boxes go to FCL, some of them overlapping (before
+    // fcl_distance.cpp avoided FCL's allocations: 381 in these 50 evaluations).
     INFO("cylinders as " << cylinders << ": " << allocations << " allocations in 50 evaluations");
-    if (std::string(cylinders) == "capsule") CHECK(allocations == 0);
-    else WARN("FCL pairs (URDF cylinders): " << allocations << " heap allocations in 50 evaluations");
+    CHECK(allocations == 0);
   }
 }
 
@@ -588,29 +589,41 @@ TEST_CASE("fclDistance gives the answers of FCL's own fcl::distance and fcl::col
   CHECK(bit_identical >= separated + overlapping - 10);
 }
 
-TEST_CASE("FCL queries: heap allocations per query, separated and overlapping, measured", "[collision]") {
+TEST_CASE("FCL queries allocate nothing: every pair kind, separated and overlapping", "[collision]") {
+  // Before fcl_distance.cpp called FCL's lower-level routines: 2 allocations per primitive-mesh query (computeBV
+  // of the primitive), 1 to 3 per overlapping primitive query (fcl::collide's contact vector, EPA's stores).
+  const auto shapes = fclShapes();
   FclScratch scratch;
-  Shape cylinder, box, mesh_shape;
-  cylinder.kind = Shape::Kind::Cylinder, cylinder.radius = 0.05, cylinder.half_length = 0.1;
-  box.kind = Shape::Kind::Box, box.half_size = Eigen::Vector3d(0.05, 0.06, 0.07);
-  mesh_shape.kind = Shape::Kind::Mesh;
-  mesh_shape.mesh = std::make_shared<const TriangleMesh>(loadMesh(cubeObj(0.05, false)));
-  const FclObject a(cylinder), b(box), m(mesh_shape);
   PairGeometry g;
-  auto count = [&](const FclObject& x, const FclObject& y, double gap) {
+  // y's bounding-sphere centre `offset` along x from x's.
+  auto count = [&](const Shape& sx, const FclObject& x, const Shape& sy, const FclObject& y, double offset) {
     const Pose px{Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix(), Eigen::Vector3d::Zero()};
-    const Pose py{Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.1 + gap, 0.0, 0.0)};
+    Pose py{Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix(), Eigen::Vector3d::Zero()};
+    py.t = px.transformPoint(sx.bound_center) - py.R * sy.bound_center + Eigen::Vector3d(offset, 0.0, 0.0);
     fclDistance(x, px, y, py, scratch, g);  // warm-up
     test::startCountingAllocations();
     for (int k = 0; k < 100; ++k) fclDistance(x, px, y, py, scratch, g);
     return test::stopCountingAllocations();
   };
-  const std::size_t separated = count(a, b, 0.1), overlapping = count(a, b, -0.05);
-  const std::size_t mesh_separated = count(a, m, 0.1), mesh_overlapping = count(a, m, -0.05);
-  WARN("FCL heap allocations per 100 queries: cylinder-box separated " << separated << ", overlapping " << overlapping
-                                                                      << "; cylinder-mesh separated " << mesh_separated
-                                                                      << ", overlapping " << mesh_overlapping);
-  CHECK(separated == 0);
+  int overlaps = 0;
+  for (const auto& [name_a, shape_a] : shapes)
+    for (const auto& [name_b, shape_b] : shapes) {
+      const FclObject a(shape_a), b(shape_b);
+      // Separated: bounding spheres 5 cm apart; overlapping: their centres 5 cm apart.
+      const double apart = shape_a.bound_radius + shape_b.bound_radius + 0.05;
+      const bool sphere_mesh = (shape_a.kind == Shape::Kind::Sphere && shape_b.kind == Shape::Kind::Mesh) ||
+                               (shape_a.kind == Shape::Kind::Mesh && shape_b.kind == Shape::Kind::Sphere);
+      for (const bool overlap : {false, true}) {
+        const std::size_t allocations = count(shape_a, a, shape_b, b, overlap ? 0.05 : apart);
+        overlaps += overlap && g.witness_a == g.witness_b;  // the collision query's one contact point
+        INFO(name_a << " vs " << name_b << (overlap ? ", overlapping" : ", separated") << " (d = " << g.distance
+                    << "): " << allocations << " allocations in 100 queries");
+        // (A sphere cutting a mesh's surface reads an uninitialised distance in FCL 0.7: not checked.)
+        if (!(overlap && sphere_mesh)) CHECK((overlap ? g.distance <= 0.0 || g.witness_a == g.witness_b : g.distance > 0.04));
+        CHECK(allocations == 0);
+      }
+    }
+  CHECK(overlaps == 16);  // every pair of primitives went to the collision query (a mesh pair does not)
 }
 
 TEST_CASE("rmpkit describe lists the collision pairs that are checked", "[collision]") {
