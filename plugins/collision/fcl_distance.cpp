@@ -128,7 +128,7 @@ fcl::Transform3d transform(const Pose& pose) {
   return tf;
 }
 
-/// Calls f with the object's primitive as its FCL type.
+/// Calls f with the object's primitive as its FCL type (not at all for a mesh: never asked for).
 template <typename F>
 void withPrimitive(const FclObject::Impl& o, F&& f) {
   switch (o.kind) {
@@ -136,7 +136,7 @@ void withPrimitive(const FclObject::Impl& o, F&& f) {
     case Shape::Kind::Capsule: f(static_cast<const fcl::Capsuled&>(*o.geometry)); break;
     case Shape::Kind::Cylinder: f(static_cast<const fcl::Cylinderd&>(*o.geometry)); break;
     case Shape::Kind::Box: f(static_cast<const fcl::Boxd&>(*o.geometry)); break;
-    default: throw Error("not an FCL primitive");  // never: meshes and planes do not come here
+    default: break;
   }
 }
 
