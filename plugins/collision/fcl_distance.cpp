@@ -217,9 +217,16 @@ bool intersect(const A& s1, const fcl::Transform3d& tf1, const B& s2, const fcl:
     Eigen::Vector3d w0 = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < s.epa.result.rank; ++i)
       w0.noalias() += shape.support(s.epa.result.c[i]->d, 0) * s.epa.result.p[i];
-    s.contacts.emplace_back(s.epa.normal, tf1 * (w0 - s.epa.normal * (s.epa.depth * 0.5)), -s.epa.depth);
+    // FCL 0.7 (gjk_solver_indep-inl.h) stores this contact with the depth negated and the normal in s1's frame, unlike
+    // its other routines (depth > 0, world frame): an overlap read as a gap, pushed the wrong way once s1 turns.
+    s.contacts.emplace_back(tf1.linear() * s.epa.normal, tf1 * (w0 - s.epa.normal * (s.epa.depth * 0.5)), s.epa.depth);
     return true;
   }
+}
+
+/// Whether FCL answers an overlap of these two primitives by GJK and EPA (no sphere, not box-box: kOwnRoutine).
+bool byEpa(Shape::Kind a, Shape::Kind b) {
+  return a != Shape::Kind::Sphere && b != Shape::Kind::Sphere && !(a == Shape::Kind::Box && b == Shape::Kind::Box);
 }
 
 /// The contact that fcl::collide keeps with num_max_contacts = 1 (ShapeCollisionTraversalNode::leafTesting: the
@@ -275,6 +282,10 @@ bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pos
       if (s.collision_result.numContacts() > 0) {
         const auto& c = s.collision_result.getContact(0);
         reference_contact = fcl::ContactPointd(c.normal, c.pos, c.penetration_depth);
+        if (byEpa(a.impl().kind, b.impl().kind)) {  // FCL 0.7's two errors of GJK/EPA contacts, corrected (intersect())
+          reference_contact.normal = tf_a.linear() * c.normal;
+          reference_contact.penetration_depth = -c.penetration_depth;
+        }
         contact = &reference_contact;
       }
     } else {

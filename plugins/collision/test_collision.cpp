@@ -589,6 +589,40 @@ TEST_CASE("fclDistance gives the answers of FCL's own fcl::distance and fcl::col
   CHECK(bit_identical >= separated + overlapping - 10);
 }
 
+TEST_CASE("overlapping FCL pairs read as overlaps, with the world-frame normal, in any orientation", "[collision]") {
+  // A cylinder (r 0.1 m, half length 0.2 m, axis along the box's z) whose side cuts 0.05 m into the +x face of a
+  // 1 m cube: the signed distance is -0.05 m and n points from the cube to the cylinder (+x of the cube's frame).
+  // Then the whole scene turned and moved. Cylinder-box goes through FCL's GJK/EPA, which in FCL 0.7 reports the
+  // depth with the wrong sign and the normal in the first shape's frame; sphere-box has its own routine.
+  Shape cylinder, box, sphere;
+  cylinder.kind = Shape::Kind::Cylinder, cylinder.radius = 0.1, cylinder.half_length = 0.2;
+  box.kind = Shape::Kind::Box, box.half_size = Eigen::Vector3d::Constant(0.5);
+  sphere.kind = Shape::Kind::Sphere, sphere.radius = 0.1;
+  for (Shape* shape : {&cylinder, &box, &sphere}) computeBound(*shape);
+  const FclObject fcl_cylinder(cylinder), fcl_box(box), fcl_sphere(sphere);
+  FclScratch scratch;
+  const Eigen::Matrix3d turns[] = {Eigen::Matrix3d::Identity(),
+                                   Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(),
+                                   Eigen::AngleAxisd(-1.1, Eigen::Vector3d(-3, 1, 0.5).normalized()).toRotationMatrix()};
+  for (const Eigen::Matrix3d& R : turns) {
+    const Eigen::Vector3d t(0.3, -0.2, 0.7);
+    const Pose box_pose{R, t}, inside_pose{R, R * Eigen::Vector3d(0.55, 0, 0) + t};
+    const Eigen::Vector3d outward = R * Eigen::Vector3d::UnitX();
+    INFO("turn\n" << R);
+    for (const FclObject* body : {&fcl_cylinder, &fcl_sphere}) {
+      INFO((body == &fcl_cylinder ? "cylinder" : "sphere") << " against the box");
+      PairGeometry g;
+      REQUIRE(fclDistance(*body, inside_pose, fcl_box, box_pose, scratch, g));
+      CHECK(g.distance == Approx(-0.05).margin(1e-5));
+      CHECK((g.normal - outward).norm() < 1e-5);
+      PairGeometry swapped;  // the same pair the other way round: n from the body to the box
+      REQUIRE(fclDistance(fcl_box, box_pose, *body, inside_pose, scratch, swapped));
+      CHECK(swapped.distance == Approx(-0.05).margin(1e-5));
+      CHECK((swapped.normal + outward).norm() < 1e-5);
+    }
+  }
+}
+
 TEST_CASE("FCL queries allocate nothing: every pair kind, separated and overlapping", "[collision]") {
   // Before fcl_distance.cpp called FCL's lower-level routines: 2 allocations per primitive-mesh query (computeBV
   // of the primitive), 1 to 3 per overlapping primitive query (fcl::collide's contact vector, EPA's stores).
