@@ -57,7 +57,7 @@ InputSpaceKinematics::InputSpaceKinematics(const RmpTree& tree, const InputSpace
   root_J_.resize(all.size());
   root_J_of_.assign(all.size(), nullptr);
   for (std::size_t i = 0; i < all.size(); ++i)
-    if (needed_[i] && (i == 0 || all[i].parent != 0)) {
+    if (needed_[i]) {  // a root child's is replaced by its J in TreeData at each update
       if (i == 0) root_J_[i] = Eigen::MatrixXd::Identity(nv, nv);
       else root_J_[i] = Eigen::MatrixXd::Zero(all[i].dim, nv);
       root_J_of_[i] = &root_J_[i];

@@ -49,6 +49,9 @@ struct FclObject::Impl {
   Shape::Kind kind = Shape::Kind::Sphere;
   bool is_mesh = false;
   fcl::OBBRSSd local_bv;  ///< a primitive's bounding volume in its own frame (what FCL fits in the world frame)
+  std::shared_ptr<fcl::Sphered> centre;  ///< a sphere's centre (radius 0), for its distance to a mesh
+  fcl::OBBRSSd centre_bv;                ///< the centre's bounding volume in its own frame
+  double radius = 0.0;                   ///< a sphere's radius (m)
 };
 
 struct FclScratch::Impl {
@@ -99,6 +102,12 @@ FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
     case Shape::Kind::Cylinder: fcl::computeBV(static_cast<const fcl::Cylinderd&>(*impl_->geometry), identity, impl_->local_bv); break;
     case Shape::Kind::Box: fcl::computeBV(static_cast<const fcl::Boxd&>(*impl_->geometry), identity, impl_->local_bv); break;
     default: break;
+  }
+  if (shape.kind == Shape::Kind::Sphere) {
+    impl_->centre = std::make_shared<fcl::Sphered>(0.0);
+    impl_->centre->computeLocalAABB();
+    fcl::computeBV(*impl_->centre, identity, impl_->centre_bv);
+    impl_->radius = shape.radius;
   }
 }
 
@@ -251,16 +260,27 @@ bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pos
   const Pose& pose_first = swap ? pose_b : pose_a;
   const Pose& pose_second = swap ? pose_a : pose_b;
   const fcl::Transform3d tf_first = transform(pose_first), tf_second = transform(pose_second);
-  double d = 0.0;
+  double d = 0.0, centre_radius = 0.0;  // centre_radius > 0: a sphere measured by its centre
   if (!reference && first.impl().is_mesh && !second.impl().is_mesh) {
     const auto& model = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(*first.impl().geometry);
-    withPrimitive(second.impl(), [&](const auto& primitive) {
-      d = meshPrimitiveDistance(model, tf_first, primitive, second.impl().local_bv, tf_second, s.request, s.result);
-    });
+    if (second.impl().kind == Shape::Kind::Sphere) {
+      // A sphere by its centre's distance minus its radius, the same distance wherever it is positive: FCL 0.7's
+      // sphere–triangle routine (sphere_triangle-inl.h) leaves the distance and the points unset when the sphere
+      // cuts a triangle, and its traversal reads them; the centre cuts none but where it lies on the surface.
+      d = meshPrimitiveDistance(model, tf_first, *second.impl().centre, second.impl().centre_bv, tf_second, s.request,
+                                s.result);
+      centre_radius = second.impl().radius;
+    } else {
+      withPrimitive(second.impl(), [&](const auto& primitive) {
+        d = meshPrimitiveDistance(model, tf_first, primitive, second.impl().local_bv, tf_second, s.request, s.result);
+      });
+    }
   } else {
     d = fcl::distance(first.impl().geometry.get(), tf_first, second.impl().geometry.get(), tf_second, s.request,
                       s.result);
   }
+  const double points_apart = d;  // how far apart FCL's two points are
+  d -= centre_radius;
   out.H.setZero();
   out.free_count = 0;
   out.exact = false;
@@ -312,8 +332,10 @@ bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pos
     // object's frame, box-, capsule- and cylinder-mesh (GJK per triangle) return world points. Take the
     // reading whose points are d apart.
     const Eigen::Vector3d l_first = pose_first.transformPoint(p_first), l_second = pose_second.transformPoint(p_second);
-    if (std::abs((l_first - l_second).norm() - d) < std::abs((p_first - p_second).norm() - d))
+    if (std::abs((l_first - l_second).norm() - points_apart) < std::abs((p_first - p_second).norm() - points_apart))
       p_first = l_first, p_second = l_second;
+    // A sphere measured by its centre: its own witness is the radius further towards the mesh.
+    if (centre_radius > 0.0) p_second += (p_first - p_second) * (centre_radius / points_apart);
   }
   out.witness_a = swap ? p_second : p_first;
   out.witness_b = swap ? p_first : p_second;

@@ -531,7 +531,7 @@ TEST_CASE("fclDistance gives the answers of FCL's own fcl::distance and fcl::col
   point.kind = Shape::Kind::Sphere, point.radius = 1e-6;
   computeBound(point);
   const FclObject probe(point);
-  int separated = 0, overlapping = 0, skipped = 0, bit_identical = 0;
+  int separated = 0, overlapping = 0, skipped = 0, bit_identical = 0, by_centre_count = 0;
   for (const auto& [name_a, shape_a] : shapes)
     for (const auto& [name_b, shape_b] : shapes) {
       const FclObject a(shape_a), b(shape_b);
@@ -550,6 +550,14 @@ TEST_CASE("fclDistance gives the answers of FCL's own fcl::distance and fcl::col
           PairGeometry centre;
           fclDistanceReference(probe, sphere_a ? pa : pb, sphere_a ? b : a, sphere_a ? pb : pa, reference_scratch, centre);
           if (centre.distance + point.radius < 0.05 + 1e-6) {
+            // Not comparable with FCL here; fclDistance goes by the centre and must report the overlap.
+            PairGeometry g;
+            g.normal = Eigen::Vector3d::UnitY();
+            const bool ok = fclDistance(a, pa, b, pb, scratch, g);
+            INFO(name_a << " vs " << name_b << " trial " << trial << ": centre " << centre.distance + point.radius
+                        << " m from the mesh");
+            CHECK_FALSE(ok);
+            CHECK(g.distance == 0.0);
             ++skipped;
             continue;
           }
@@ -568,8 +576,14 @@ TEST_CASE("fclDistance gives the answers of FCL's own fcl::distance and fcl::col
                           (g.witness_b - r.witness_b).lpNorm<Eigen::Infinity>() <= tolerance &&
                           (g.normal - r.normal).lpNorm<Eigen::Infinity>() <= tolerance && g.c_a == g.witness_a &&
                           g.c_b == g.witness_b && r.c_a == r.witness_a && r.c_b == r.witness_b;
-        bit_identical += g.distance == r.distance && g.witness_a == r.witness_a && g.witness_b == r.witness_b &&
-                         g.normal == r.normal;
+        // A sphere against a mesh goes by its centre here (fcl_distance.cpp), another computation than FCL's: equal
+        // within the tolerance, not bit for bit. Every other pair runs FCL's own algorithm.
+        const bool by_centre = mesh && (shape_a.kind == Shape::Kind::Sphere || shape_b.kind == Shape::Kind::Sphere);
+        if (!by_centre)
+          bit_identical += g.distance == r.distance && g.witness_a == r.witness_a && g.witness_b == r.witness_b &&
+                           g.normal == r.normal;
+        else
+          ++by_centre_count;
         if (!same) {
           ++differing;
           UNSCOPED_INFO(std::setprecision(17) << name_a << " vs " << name_b << " trial " << trial << ": d " << g.distance
@@ -583,10 +597,11 @@ TEST_CASE("fclDistance gives the answers of FCL's own fcl::distance and fcl::col
       CHECK(differing == 0);
     }
   INFO(separated << " separated, " << overlapping << " overlapping primitives, " << skipped << " skipped, "
-                 << bit_identical << " bit for bit");
+                 << bit_identical << " bit for bit, " << by_centre_count << " spheres against meshes by the centre");
   CHECK(separated > 4000);
   CHECK(overlapping > 1000);
-  CHECK(bit_identical >= separated + overlapping - 10);
+  CHECK(by_centre_count > 300);
+  CHECK(bit_identical >= separated + overlapping - by_centre_count - 10);
 }
 
 TEST_CASE("overlapping FCL pairs read as overlaps, with the world-frame normal, in any orientation", "[collision]") {
@@ -619,6 +634,52 @@ TEST_CASE("overlapping FCL pairs read as overlaps, with the world-frame normal, 
       REQUIRE(fclDistance(fcl_box, box_pose, *body, inside_pose, scratch, swapped));
       CHECK(swapped.distance == Approx(-0.05).margin(1e-5));
       CHECK((swapped.normal + outward).norm() < 1e-5);
+    }
+  }
+}
+
+TEST_CASE("a sphere against a mesh: the centre's distance minus the radius, and an overlap where it cuts the surface", "[collision]") {
+  // The 0.1 m cube mesh (faces at ±0.05 m) and a sphere of radius 0.05 m off its +x face, in the mesh's frame, then
+  // the scene turned and moved. FCL 0.7's sphere-triangle routine leaves the distance unset where the sphere cuts a
+  // triangle; the random poses of the comparison test above catch that.
+  const auto shapes = fclShapes();
+  const Shape& sphere = shapes[0].second;
+  const Shape& cube = shapes[4].second;
+  REQUIRE(shapes[4].first == "cube mesh");
+  const FclObject fcl_sphere(sphere), fcl_cube(cube);
+  FclScratch scratch;
+  const std::vector<Eigen::Matrix3d> turns{Eigen::Matrix3d::Identity(),
+                                          Eigen::AngleAxisd(1.3, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix()};
+  for (const Eigen::Matrix3d& R : turns) {
+    const Eigen::Vector3d t(0.2, 0.1, -0.3);
+    const Pose cube_pose{R, t};
+    auto at = [&](double x) { return Pose{Eigen::Matrix3d::Identity(), R * Eigen::Vector3d(x, 0.01, 0.02) + t}; };
+    INFO("turn\n" << R);
+    SECTION("apart: 0.03 m, witnesses on the face and on the sphere, n from the sphere to the cube") {
+      PairGeometry g;
+      g.normal = Eigen::Vector3d::UnitY();
+      REQUIRE(fclDistance(fcl_cube, cube_pose, fcl_sphere, at(0.13), scratch, g));
+      CHECK(g.distance == Approx(0.03).margin(1e-12));
+      CHECK((g.witness_a - (R * Eigen::Vector3d(0.05, 0.01, 0.02) + t)).norm() < 1e-12);
+      CHECK((g.witness_b - (R * Eigen::Vector3d(0.08, 0.01, 0.02) + t)).norm() < 1e-12);
+      CHECK((g.normal + R * Eigen::Vector3d::UnitX()).norm() < 1e-12);  // from B (the sphere) towards A (the cube)
+      PairGeometry swapped;
+      swapped.normal = Eigen::Vector3d::UnitY();
+      REQUIRE(fclDistance(fcl_sphere, at(0.13), fcl_cube, cube_pose, scratch, swapped));
+      CHECK(swapped.distance == Approx(0.03).margin(1e-12));
+      CHECK((swapped.witness_a - g.witness_b).norm() < 1e-12);
+      CHECK((swapped.normal - R * Eigen::Vector3d::UnitX()).norm() < 1e-12);
+    }
+    SECTION("cutting the face (centre 0.03 m outside): an overlap, distance 0, no witness points") {
+      for (const bool sphere_first : {false, true}) {
+        PairGeometry g;
+        g.normal = Eigen::Vector3d::UnitY();
+        const bool usable = sphere_first ? fclDistance(fcl_sphere, at(0.08), fcl_cube, cube_pose, scratch, g)
+                                         : fclDistance(fcl_cube, cube_pose, fcl_sphere, at(0.08), scratch, g);
+        CHECK_FALSE(usable);
+        CHECK(g.distance == 0.0);
+        CHECK(g.normal == Eigen::Vector3d::UnitY());  // the fallback normal is kept
+      }
     }
   }
 }

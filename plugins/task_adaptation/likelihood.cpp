@@ -57,7 +57,7 @@ double largestEigenvalue(const Eigen::MatrixXd& M, Eigen::MatrixXd& scratch, Eig
         diagonal = false;
         break;
       }
-  if (diagonal && n > 0) return M.diagonal().maxCoeff();
+  if (diagonal && n > 0) return M.diagonal().maxCoeff<Eigen::PropagateNaN>();
   switch (n) {
     case 2: {
       // (a + c)/2 + √(((a − c)/2)² + b²): no cancellation for a symmetric PSD M, where both terms are ≥ 0.

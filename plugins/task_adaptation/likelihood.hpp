@@ -32,10 +32,10 @@ TaskLikelihood taskLikelihood(const Eigen::MatrixXd& M, double lambda_max,
                               const Eigen::VectorXd& d, const Eigen::VectorXd& v,
                               const LikelihoodParams& params);
 
-/// λ_max of a symmetric metric M (n × n): the largest diagonal entry if M is diagonal; in closed form for n = 2 and
-/// n = 3 (Eigen's computeDirect: relative error about 1e-15, near 1e-8 where the two largest eigenvalues nearly
-/// coincide), else by cyclic Jacobi in the pre-sized
-/// scratch (n × n, n × n, n); NaN if that does not converge. No allocation.
+/// λ_max of a symmetric metric M (n × n): the largest diagonal entry if M is diagonal; for n = 2 the closed form
+/// (a + c)/2 + √(((a − c)/2)² + b²); for n = 3 Eigen's computeDirect (relative error about 1e-15, near 1e-8 where
+/// the two largest eigenvalues nearly coincide); else by cyclic Jacobi in the pre-sized scratch (n × n, n × n, n);
+/// NaN if that does not converge or M holds a NaN. No allocation.
 double largestEigenvalue(const Eigen::MatrixXd& M, Eigen::MatrixXd& scratch, Eigen::MatrixXd& vectors,
                          Eigen::VectorXd& values);
 

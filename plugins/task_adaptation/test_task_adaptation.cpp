@@ -224,24 +224,35 @@ TEST_CASE("J_H⁺ w from the factor alone equals the pseudo-inverse's product, a
   factor_only.pseudoInverseTimes(scratch, y);
   CHECK(test::relativelyClose(y, pinv * w, 1e-12));
   for (std::size_t k = 0; k < nodes.size(); ++k) {
-    CHECK(factor_only.rootJacobian(k) == loop.data.J(nodes[k]));  // maps below the root: J_root = J
+    CHECK(&factor_only.rootJacobian(k) == &loop.data.J(nodes[k]));  // maps below the root: J_root = J, read in place
     CHECK(test::relativelyClose(factor_only.rootJacobian(k) * y, full.B(k) * w, 1e-12));
   }
 }
 
+namespace {
+// The Panda at a generic state with `tree` (YAML lines at two spaces), damping, `input_space` and the adapter.
+std::string pandaAdapterYaml(const std::string& tree, const std::string& input_space) {
+  return "robot:\n  urdf: " + test::sourcePath("robots/panda/panda.urdf") +
+         "\n  q0: [0.2, -0.5, 0.1, -2.0, 0.1, 1.6, 0.7]\n  qd0: [0.1, -0.2, 0.3, 0.1, -0.1, 0.2, 0.3]\n"
+         "tree:\n" + tree + "  calm: {type: rmp/damping}\ninput_space: " + input_space +
+         "\nadapter: {type: adapter/task_adaptation}\nsimulation: {duration: 1.0, dt: 0.002}\n";
+}
+// J⁺ = Jᵀ(J Jᵀ + εI)⁻¹ with InputSpaceKinematics' ε, by a full-pivot LU: independent of its Cholesky.
+Eigen::MatrixXd regularisedPseudoInverse(const Eigen::MatrixXd& J) {
+  const Eigen::MatrixXd gram = J * J.transpose();
+  const double epsilon = 1e-10 * (1.0 + gram.diagonal().maxCoeff());
+  return J.transpose() * (gram + epsilon * Eigen::MatrixXd::Identity(J.rows(), J.rows())).fullPivLu().inverse();
+}
+}  // namespace
+
 TEST_CASE("on a 6-D input manifold of the Panda, J_H⁺ w and B_k agree with an independent pseudo-inverse", "[task_adaptation]") {
   // d_H = 6 exercises every loop of the Cholesky factor and its solves (the planar case above has d_H = 2).
-  Loop loop("robot:\n  urdf: " + test::sourcePath("robots/panda/panda.urdf") +
-            "\n  q0: [0.2, -0.5, 0.1, -2.0, 0.1, 1.6, 0.7]\n  qd0: [0.1, -0.2, 0.3, 0.1, -0.1, 0.2, 0.3]\n"
-            "tree:\n"
-            "  hand:\n    type: map/link_point\n    params: {link: panda_hand_tcp}\n    children:\n"
-            "      reach: {type: rmp/position_target, mission: true, params: {goal: [0.4, 0.2, 0.5]}}\n"
-            "  heading:\n    type: map/frame_orientation\n    params: {link: panda_hand_tcp, goal_rpy: [3.1, 0.1, 0.2]}\n"
-            "    children:\n      turn: {type: rmp/orientation_target, mission: true}\n"
-            "  calm: {type: rmp/damping}\n"
-            "input_space: {nodes: [/tree/hand, /tree/heading], scale: [0.3, 0.3, 0.3, 0.5, 0.5, 0.5]}\n"
-            "adapter: {type: adapter/task_adaptation}\n"
-            "simulation: {duration: 1.0, dt: 0.002}\n");
+  Loop loop(pandaAdapterYaml(
+      "  hand:\n    type: map/link_point\n    params: {link: panda_hand_tcp}\n    children:\n"
+      "      reach: {type: rmp/position_target, mission: true, params: {goal: [0.4, 0.2, 0.5]}}\n"
+      "  heading:\n    type: map/frame_orientation\n    params: {link: panda_hand_tcp, goal_rpy: [3.1, 0.1, 0.2]}\n"
+      "    children:\n      turn: {type: rmp/orientation_target, mission: true}\n",
+      "{nodes: [/tree/hand, /tree/heading], scale: [0.3, 0.3, 0.3, 0.5, 0.5, 0.5]}"));
   loop.step();
   const RmpTree& tree = *loop.experiment.tree;
   const std::vector<NodeId> nodes{loop.id("/tree/hand"), loop.id("/tree/heading")};
@@ -250,9 +261,7 @@ TEST_CASE("on a 6-D input manifold of the Panda, J_H⁺ w and B_k agree with an 
   const Eigen::MatrixXd& J = kinematics.jacobian();
   REQUIRE(J.rows() == 6);
   REQUIRE(J.cols() == 7);
-  const Eigen::MatrixXd gram = J * J.transpose();
-  const Eigen::MatrixXd regularised = gram + 1e-10 * (1.0 + gram.diagonal().maxCoeff()) * Eigen::MatrixXd::Identity(6, 6);
-  const Eigen::MatrixXd pinv = J.transpose() * regularised.fullPivLu().inverse();
+  const Eigen::MatrixXd pinv = regularisedPseudoInverse(J);
   std::mt19937 rng(5);
   std::normal_distribution<double> normal;
   for (int trial = 0; trial < 20; ++trial) {
@@ -264,9 +273,31 @@ TEST_CASE("on a 6-D input manifold of the Panda, J_H⁺ w and B_k agree with an 
     CHECK(test::relativelyClose(J * y, w, 1e-8));  // J_H has full rank here: J_H J_H⁺ = I up to the regularisation
   }
   for (std::size_t k = 0; k < nodes.size(); ++k) {
-    CHECK(kinematics.rootJacobian(k) == loop.data.J(nodes[k]));
+    CHECK(&kinematics.rootJacobian(k) == &loop.data.J(nodes[k]));  // read in place
     CHECK(test::relativelyClose(kinematics.B(k), loop.data.J(nodes[k]) * pinv, 1e-10));
   }
+}
+
+TEST_CASE("an input manifold on a map below a map: the root Jacobian is the chained product", "[task_adaptation]") {
+  // H on /tree/some/copy: map/identity below map/joint_subset (joints 2, 4, 6), so J_root = J_copy J_some.
+  Loop loop(pandaAdapterYaml(
+      "  some:\n    type: map/joint_subset\n    params: {joints: [panda_joint2, panda_joint4, panda_joint6]}\n"
+      "    children:\n      copy:\n        type: map/identity\n        children:\n"
+      "          hold: {type: rmp/position_target, mission: true, params: {goal: [-0.4, -1.8, 1.5]}}\n",
+      "{nodes: [/tree/some/copy], scale: [0.5, 0.5, 0.5]}"));
+  loop.step();
+  const RmpTree& tree = *loop.experiment.tree;
+  const NodeId some = loop.id("/tree/some"), copy = loop.id("/tree/some/copy");
+  InputSpaceKinematics kinematics(tree, *loop.experiment.input_space, {copy, some});
+  CHECK(kinematics.rootJacobian(0).isZero());  // before the first update
+  REQUIRE(kinematics.update(loop.data));
+  const Eigen::MatrixXd chained = loop.data.J(copy) * loop.data.J(some);
+  CHECK(kinematics.rootJacobian(0) == chained);
+  CHECK(&kinematics.rootJacobian(1) == &loop.data.J(some));
+  CHECK(kinematics.jacobian() == chained);
+  const Eigen::MatrixXd pinv = regularisedPseudoInverse(chained);
+  CHECK(test::relativelyClose(kinematics.B(0), chained * pinv, 1e-12));
+  CHECK(test::relativelyClose(kinematics.B(1), loop.data.J(some) * pinv, 1e-12));
 }
 
 TEST_CASE("adapter/task_adaptation explains what it needs", "[task_adaptation]") {

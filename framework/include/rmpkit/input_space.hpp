@@ -32,6 +32,9 @@ class InputSpaceKinematics {
  public:
   /// nodes: the task-map (or root) nodes whose B is wanted, e.g. the parents of mission leaves.
   InputSpaceKinematics(const RmpTree& tree, const InputSpace& space, std::vector<NodeId> nodes);
+  /// Not copyable: root Jacobians are pointers into its own storage and into the last TreeData.
+  InputSpaceKinematics(const InputSpaceKinematics&) = delete;
+  InputSpaceKinematics& operator=(const InputSpaceKinematics&) = delete;
   /// Computes h, ḣ, J_H, J_H⁺ = J_Hᵀ(J_H J_Hᵀ + εI)⁻¹ and every B_k from this step's tree data.
   bool update(const TreeData& data);
   /// Computes h, ḣ, J_H, the root Jacobians and the factor of J_H J_Hᵀ + εI, but neither J_H⁺ nor B_k: for callers
@@ -49,8 +52,9 @@ class InputSpaceKinematics {
   const Eigen::MatrixXd& jacobian() const { return J_H_; }
   /// B_k = ∂x_k/∂h = J_k J_H⁺ for the k-th node given to the constructor (dim_k x d_H).
   const Eigen::MatrixXd& B(std::size_t k) const { return B_[k]; }
-  /// Root Jacobian J_k = ∂x_k/∂v of the k-th node given to the constructor (dim_k x nv). For a child of the root it
-  /// is that node's J in the TreeData of the last update, not a copy: valid while that TreeData is.
+  /// Root Jacobian J_k = ∂x_k/∂v of the k-th node given to the constructor (dim_k x nv); zero before the first
+  /// update. For a child of the root it is that node's J in the TreeData of the last update, not a copy: valid
+  /// while that TreeData is.
   const Eigen::MatrixXd& rootJacobian(std::size_t k) const { return *root_J_of_[static_cast<std::size_t>(nodes_[k])]; }
   /// The nodes given to the constructor.
   const std::vector<NodeId>& nodes() const { return nodes_; }
