@@ -19,12 +19,12 @@ struct QuadraticForms {
 };
 
 template <int N>
-QuadraticForms quadraticForms(const double* M, Eigen::Index stride, const double* d, const double* v, Eigen::Index n) {
+QuadraticForms quadraticForms(const double* M, const double* d, const double* v, Eigen::Index n) {
   const Eigen::Index size = N > 0 ? N : n;
   QuadraticForms q;
   for (Eigen::Index j = 0; j < size; ++j) {
     double Md = 0.0, Mv = 0.0;  // row j of M times d and v, read as column j (symmetry)
-    const double* column = M + j * stride;
+    const double* column = M + j * size;
     for (Eigen::Index i = 0; i < size; ++i) Md += column[i] * d[i], Mv += column[i] * v[i];
     q.dd += d[j] * Md;
     q.vv += v[j] * Mv;
@@ -33,15 +33,14 @@ QuadraticForms quadraticForms(const double* M, Eigen::Index stride, const double
   return q;
 }
 
-QuadraticForms quadraticForms(const Eigen::MatrixXd& M, const Eigen::VectorXd& d,
-                              const Eigen::VectorXd& v) {
+QuadraticForms quadraticForms(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, const Eigen::VectorXd& v) {
   const double* m = M.data();
-  const Eigen::Index stride = M.rows(), n = M.rows();
+  const Eigen::Index n = M.rows();
   switch (n) {
-    case 1: return quadraticForms<1>(m, stride, d.data(), v.data(), n);
-    case 2: return quadraticForms<2>(m, stride, d.data(), v.data(), n);
-    case 3: return quadraticForms<3>(m, stride, d.data(), v.data(), n);
-    default: return quadraticForms<0>(m, stride, d.data(), v.data(), n);
+    case 1: return quadraticForms<1>(m, d.data(), v.data(), n);
+    case 2: return quadraticForms<2>(m, d.data(), v.data(), n);
+    case 3: return quadraticForms<3>(m, d.data(), v.data(), n);
+    default: return quadraticForms<0>(m, d.data(), v.data(), n);
   }
 }
 }  // namespace
@@ -76,15 +75,14 @@ double largestEigenvalue(const Eigen::MatrixXd& M, Eigen::MatrixXd& scratch, Eig
   }
 }
 
-double awayFromOptimum(const Eigen::MatrixXd& M, double lambda_max,
-                       const Eigen::VectorXd& d, double goal_radius, double epsilon) {
+double awayFromOptimum(const Eigen::MatrixXd& M, double lambda_max, const Eigen::VectorXd& d, double goal_radius,
+                       double epsilon) {
   const double shaped = lambda_max > epsilon ? quadraticForms(M, d, d).dd / lambda_max : 0.0;
   return -std::expm1(-0.5 * shaped / (goal_radius * goal_radius));
 }
 
-TaskLikelihood taskLikelihood(const Eigen::MatrixXd& M, double lambda_max,
-                              const Eigen::VectorXd& d, const Eigen::VectorXd& v,
-                              const LikelihoodParams& params) {
+TaskLikelihood taskLikelihood(const Eigen::MatrixXd& M, double lambda_max, const Eigen::VectorXd& d,
+                              const Eigen::VectorXd& v, const LikelihoodParams& params) {
   TaskLikelihood result;
   const double T = params.horizon;
   const auto [dd, vv, vd] = quadraticForms(M, d, v);

@@ -28,9 +28,8 @@ struct LikelihoodParams {
 /// cos(v, d) for a goal far compared to T‖v‖ and turns to −1 at the optimum, where any motion leads away (the
 /// cosine is undefined there); it is weighted by the evidence e = ‖v‖²/(‖v‖² + v₀²), so that a near-zero desired
 /// motion gives the guard's ½ smoothly. cos = e g, P_cond = ½(1 + cos).
-TaskLikelihood taskLikelihood(const Eigen::MatrixXd& M, double lambda_max,
-                              const Eigen::VectorXd& d, const Eigen::VectorXd& v,
-                              const LikelihoodParams& params);
+TaskLikelihood taskLikelihood(const Eigen::MatrixXd& M, double lambda_max, const Eigen::VectorXd& d,
+                              const Eigen::VectorXd& v, const LikelihoodParams& params);
 
 /// λ_max of a symmetric metric M (n × n): the largest diagonal entry if M is diagonal; for n = 2 the closed form
 /// (a + c)/2 + √(((a − c)/2)² + b²); for n = 3 Eigen's computeDirect (relative error about 1e-15, near 1e-8 where
@@ -40,8 +39,8 @@ double largestEigenvalue(const Eigen::MatrixXd& M, Eigen::MatrixXd& scratch, Eig
                          Eigen::VectorXd& values);
 
 /// w = 1 − exp(−½ dᵀ(M/λ_max)d / r²): 0 at the policy's optimum, 1 away from it (r = goal_radius).
-double awayFromOptimum(const Eigen::MatrixXd& M, double lambda_max,
-                       const Eigen::VectorXd& d, double goal_radius, double epsilon);
+double awayFromOptimum(const Eigen::MatrixXd& M, double lambda_max, const Eigen::VectorXd& d, double goal_radius,
+                       double epsilon);
 
 /// How target weights α̂ are drawn from the likelihoods of a conflict group.
 enum class Sharpening { Softmax, Power, Winner };

@@ -54,32 +54,23 @@ struct State : Workspace {
   std::vector<std::uint64_t> support;           // per leaf: the H coordinates its space depends on
 };
 
-// y = A x for a column-major A with R rows (R = 0: A.rows()), into register accumulators: for the 1–3-row root
-// Jacobians, Eigen's general matrix-vector kernel, or updates of y through memory, cost several times the
+// y = A x for a column-major A of R rows, into register accumulators: for the 1–3-row root Jacobians of the mission
+// leaves, Eigen's general matrix-vector kernel, or updates of y through memory, cost several times the
 // multiplications themselves.
 template <int R>
-void multiplyInto(const double* a, Eigen::Index rows, Eigen::Index cols, const double* x, double* y) {
-  constexpr int kFixed = R > 0 ? R : 1;
-  if constexpr (R > 0) {
-    double sum[kFixed] = {};
-    for (Eigen::Index j = 0; j < cols; ++j, a += R)
-      for (int i = 0; i < R; ++i) sum[i] += a[i] * x[j];
-    for (int i = 0; i < R; ++i) y[i] = sum[i];
-  } else {
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      double sum = 0.0;
-      for (Eigen::Index j = 0; j < cols; ++j) sum += a[i + j * rows] * x[j];
-      y[i] = sum;
-    }
-  }
+void multiplyInto(const double* a, Eigen::Index cols, const double* x, double* y) {
+  double sum[R] = {};
+  for (Eigen::Index j = 0; j < cols; ++j, a += R)
+    for (int i = 0; i < R; ++i) sum[i] += a[i] * x[j];
+  for (int i = 0; i < R; ++i) y[i] = sum[i];
 }
 
 void multiply(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
   switch (A.rows()) {
-    case 1: return multiplyInto<1>(A.data(), 1, A.cols(), x.data(), y.data());
-    case 2: return multiplyInto<2>(A.data(), 2, A.cols(), x.data(), y.data());
-    case 3: return multiplyInto<3>(A.data(), 3, A.cols(), x.data(), y.data());
-    default: return multiplyInto<0>(A.data(), A.rows(), A.cols(), x.data(), y.data());
+    case 1: return multiplyInto<1>(A.data(), A.cols(), x.data(), y.data());
+    case 2: return multiplyInto<2>(A.data(), A.cols(), x.data(), y.data());
+    case 3: return multiplyInto<3>(A.data(), A.cols(), x.data(), y.data());
+    default: y.noalias() = A * x;  // into y's own storage: no allocation
   }
 }
 
