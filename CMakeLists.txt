@@ -57,6 +57,7 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(RmpkitPlugin)
 
 add_subdirectory(framework)
+add_subdirectory(web)
 
 if(RMPKIT_BUILD_TESTS)
   enable_testing()

@@ -47,6 +47,7 @@ set_target_properties(rmpkit_core PROPERTIES OUTPUT_NAME rmpkit EXPORT_NAME core
 add_library(rmpkit_experiments SHARED
   experiments/src/json.cpp
   experiments/src/recorder.cpp
+  experiments/src/scene.cpp
   experiments/src/summary.cpp
   experiments/src/simulation.cpp
   experiments/src/study.cpp
@@ -76,9 +77,23 @@ target_include_directories(rmpkit_live PUBLIC
 target_link_libraries(rmpkit_live PUBLIC rmpkit_experiments PRIVATE Threads::Threads)
 set_target_properties(rmpkit_live PROPERTIES OUTPUT_NAME rmpkit_live EXPORT_NAME live)
 
+# rmpkit::view, on top of the live loop: the viewer's page with a run's data in it (`rmpkit view`) and the live
+# session's web server (`rmpkit live --serve`: HTTP and WebSocket with Boost.Beast). The page itself is built from
+# web/ by the rmpkit_viewer target (../web/CMakeLists.txt).
+add_library(rmpkit_view SHARED
+  view/src/viewer_page.cpp
+  view/src/web_server.cpp
+)
+add_library(rmpkit::view ALIAS rmpkit_view)
+target_include_directories(rmpkit_view PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/view/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(rmpkit_view PUBLIC rmpkit_live PRIVATE Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
+set_target_properties(rmpkit_view PROPERTIES OUTPUT_NAME rmpkit_view EXPORT_NAME view)
+
 add_executable(rmpkit cli/main.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp
-  cli/plot_command.cpp cli/new_plugin_command.cpp cli/live_command.cpp)
-target_link_libraries(rmpkit PRIVATE rmpkit_live rmpkit_experiments rmpkit_core)
+  cli/plot_command.cpp cli/new_plugin_command.cpp cli/live_command.cpp cli/view_command.cpp)
+target_link_libraries(rmpkit PRIVATE rmpkit_view rmpkit_live rmpkit_experiments rmpkit_core)
 # RMPKIT_SOURCE_DIR: where `rmpkit plot` finds tools/rmpkit_plot.py when it is not installed next to the binary.
 target_compile_definitions(rmpkit PRIVATE RMPKIT_VERSION="${PROJECT_VERSION}" RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -97,9 +112,9 @@ target_link_libraries(rmpkit_robot_loop PRIVATE rmpkit_core)
 set_target_properties(rmpkit PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 # The libraries find each other beside themselves: a plugin that links rmpkit::live, loaded into a program linked
 # with the core only, still finds the experiments library (RUNPATH is not inherited by dependencies).
-set_target_properties(rmpkit_experiments rmpkit_live PROPERTIES INSTALL_RPATH "$ORIGIN")
-install(TARGETS rmpkit_core rmpkit_experiments rmpkit_live EXPORT rmpkitTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+set_target_properties(rmpkit_experiments rmpkit_live rmpkit_view PROPERTIES INSTALL_RPATH "$ORIGIN")
+install(TARGETS rmpkit_core rmpkit_experiments rmpkit_live rmpkit_view EXPORT rmpkitTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS rmpkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY core/include/rmpkit experiments/include/rmpkit live/include/rmpkit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY core/include/rmpkit experiments/include/rmpkit live/include/rmpkit view/include/rmpkit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # `rmpkit plot` runs <prefix>/share/rmpkit/rmpkit_plot.py.
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/rmpkit_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rmpkit)

@@ -99,5 +99,5 @@ TEST_CASE("rmpkit robot reports bad input with exit code 2", "[cli][errors]") {
   }
   const Run unknown = runCli("frobnicate");
   CHECK(unknown.exit_code == 2);
-  CHECK_THAT(unknown.out, Catch::StartsWith("rmpkit: error: unknown command 'frobnicate'; expected run, check, step, describe, plugins, study, merge, plot, new-plugin or robot\n"));
+  CHECK_THAT(unknown.out, Catch::StartsWith("rmpkit: error: unknown command 'frobnicate'; expected run, live, check, step, describe, plugins, study, merge, plot, view, new-plugin or robot\n"));
 }

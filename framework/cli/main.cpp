@@ -10,6 +10,8 @@
 namespace rmpkit::cli {
 /// `rmpkit live FILE`: the controller paced by the wall clock, with a person at the device (live_command.cpp).
 int runLiveCommand(const std::vector<std::string>& args);
+/// `rmpkit view DIR...`: the 3-D replay of a run or a study's runs in the browser (view_command.cpp).
+int runViewCommand(const std::vector<std::string>& args);
 }  // namespace rmpkit::cli
 
 namespace {
@@ -34,6 +36,8 @@ constexpr const char* kUsage =
     "  merge CSV_OR_DIR... [--out DIR]          merge the shards of a study into one study.csv and study.md\n"
     "  plot DIR [--out DIR] [--transition FROM-TO]\n"
     "                                           PNG figures of a run or a study (python3-matplotlib): DIR/plots\n"
+    "  view DIR... [--seed N] [--max-rows N]    the 3-D replay of a run in the browser: DIR/view.html (a study's\n"
+    "                                           runs: each one's, and DIR/index.html)\n"
     "  new-plugin NAME [--kind leaf|map|adapter|input] [--dir DIR]\n"
     "                                           write a plugin folder DIR/NAME that builds against the\n"
     "                                           installed rmpkit: source, tests, README, a configuration\n"
@@ -69,9 +73,10 @@ int main(int argc, char** argv) {
     if (command == "study") return runStudyCommand(args);
     if (command == "merge") return runMergeCommand(args);
     if (command == "plot") return runPlotCommand(args);
+    if (command == "view") return runViewCommand(args);
     if (command == "new-plugin") return runNewPluginCommand(args);
     std::cerr << "rmpkit: error: unknown command '" << command
-              << "'; expected run, check, step, describe, plugins, study, merge, plot, new-plugin or robot\n\n" << kUsage;
+              << "'; expected run, live, check, step, describe, plugins, study, merge, plot, view, new-plugin or robot\n\n" << kUsage;
     return kExitBadInput;
   } catch (const UsageError& error) {
     std::cerr << "rmpkit " << command << ": error: " << error.what() << "\n";

@@ -224,6 +224,11 @@ int CollisionMap::stepMetrics(const Workspace* workspace, StepMetric* out, int c
     out[n].label_key = "closest_pair";
     out[n].label[0] = &plan_.pairs[ws->closest].name_a;
     out[n].label[1] = &plan_.pairs[ws->closest].name_b;
+    out[n].has_witness = true;
+    // A closest pair found by the broad phase alone (nothing checked this step) has no nearest points.
+    const bool measured = ws->checked > 0;
+    out[n].witness[0] = measured ? &ws->geometry[ws->closest].witness_a : nullptr;
+    out[n].witness[1] = measured ? &ws->geometry[ws->closest].witness_b : nullptr;
     ++n;
   }
   return n;

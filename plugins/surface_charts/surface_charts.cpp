@@ -16,10 +16,12 @@
 // x = log(R_gᵀ R_Sᵀ R_F), the rotation error of F seen from S (rmpkit::rotationError) with ω = R_Sᵀ(ω_F − ω_S).
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <rmpkit/capabilities.hpp>
 #include <rmpkit/param_fields.hpp>
 #include <rmpkit/plugin.hpp>
 #include <rmpkit/plugin_helpers.hpp>
@@ -126,6 +128,45 @@ struct Surface {
     return is_cylinder ? cylinder.evaluate(p, pd, pdd, chart, frame) : plane.evaluate(p, pd, pdd, chart, frame);
   }
 };
+
+/// The world point and local frame [x_S, y_S, z_S] at full chart coordinates c (m): the inverse of the chart.
+rmpkit::Pose surfaceFrameAt(const Surface& surface, const Eigen::Vector3d& c) {
+  rmpkit::Pose frame;
+  if (!surface.is_cylinder) {
+    frame.R = surface.plane.axes;
+    frame.t = surface.plane.origin + surface.plane.axes * c;
+    return frame;
+  }
+  const Cylinder& cylinder = surface.cylinder;
+  const double phi = cylinder.theta0 + c[0] / cylinder.radius;
+  const Eigen::Vector3d e_rho(std::cos(phi), std::sin(phi), 0.0);
+  frame.t = Eigen::Vector3d(cylinder.center.x(), cylinder.center.y(), c[1]) + (cylinder.radius + c[2]) * e_rho;
+  frame.R.col(0) = Eigen::Vector3d(-e_rho.y(), e_rho.x(), 0.0);
+  frame.R.col(1) = Eigen::Vector3d::UnitZ();
+  frame.R.col(2) = e_rho;
+  return frame;
+}
+
+/// Grid lines on the surface over [lower, upper] of the two tangential chart coordinates (m), `count` per direction.
+std::vector<std::vector<Eigen::Vector3d>> surfaceGrid(const Surface& surface, const Eigen::Vector2d& lower,
+                                                      const Eigen::Vector2d& upper, int count) {
+  constexpr int kSegments = 48;
+  std::vector<std::vector<Eigen::Vector3d>> lines;
+  for (int direction = 0; direction < 2; ++direction) {
+    for (int i = 0; i < count; ++i) {
+      std::vector<Eigen::Vector3d> line;
+      const double fixed = lower[1 - direction] + (upper[1 - direction] - lower[1 - direction]) * i / (count - 1);
+      for (int j = 0; j <= kSegments; ++j) {
+        Eigen::Vector3d c = Eigen::Vector3d::Zero();
+        c[direction] = lower[direction] + (upper[direction] - lower[direction]) * j / kSegments;
+        c[1 - direction] = fixed;
+        line.push_back(surfaceFrameAt(surface, c).t);
+      }
+      lines.push_back(std::move(line));
+    }
+  }
+  return lines;
+}
 
 /// Declares `center` (2 entries, m), `radius` (m, > 0) and `theta0` (rad) into T's `Cylinder cylinder`.
 template <typename T>
@@ -242,6 +283,8 @@ class SurfacePointMap : public rmpkit::RelativeFrameMap {
   }
 
  protected:
+  /// The surface the map reads.
+  const Surface& surface() const { return surface_; }
   /// This step's world state of the frame, the surface's chart and frame at its point, and the scratch holding
   /// its point Jacobian J_p; null without kinematics or the workspace, or where the surface is undefined.
   PointJacobian* readSurface(const rmpkit::TaskMapInput& in, rmpkit::Workspace* workspace,
@@ -260,7 +303,7 @@ class SurfacePointMap : public rmpkit::RelativeFrameMap {
 };
 
 /// Selected chart coordinates x_i = x_k(p) of a point on a link (m): J row i = ∇x_kᵀ J_p, J̇ẏ_i = ẍ_k at v̇ = 0.
-class ChartMap : public SurfacePointMap, public rmpkit::MapReporting {
+class ChartMap : public SurfacePointMap, public rmpkit::MapReporting, public rmpkit::WorldDrawing {
  public:
   /// names: the surface's three coordinates, in chart order; coordinates: those to output (parameter coordinates).
   ChartMap(const rmpkit::PluginContext& context, const Surface& surface, const std::vector<std::string>& names,
@@ -290,7 +333,48 @@ class ChartMap : public SurfacePointMap, public rmpkit::MapReporting {
     return true;
   }
 
+  /// The surface point and frame at x; false unless x holds both tangential coordinates (a distance is optional).
+  bool worldFrameAt(const Eigen::VectorXd& x, rmpkit::Pose& world_frame) const override {
+    Eigen::Vector3d c;
+    if (!fullCoordinates(x, c)) return false;
+    world_frame = surfaceFrameAt(surface(), c);
+    return true;
+  }
+
+  /// Nine grid lines each way over the points' tangential range, 0.25 m beyond it on every side.
+  std::vector<std::vector<Eigen::Vector3d>> surfaceLines(const std::vector<Eigen::VectorXd>& around) const override {
+    constexpr double kMargin = 0.25;  // m
+    Eigen::Vector2d lower = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), upper = -lower;
+    for (const Eigen::VectorXd& x : around) {
+      Eigen::Vector3d c;
+      if (!fullCoordinates(x, c)) continue;
+      lower = lower.cwiseMin(c.head<2>());
+      upper = upper.cwiseMax(c.head<2>());
+    }
+    if (!(lower.array() <= upper.array()).all()) return {};
+    lower.array() -= kMargin;
+    upper.array() += kMargin;
+    if (surface().is_cylinder) {  // at most once around the cylinder
+      const double circumference = 2.0 * M_PI * surface().cylinder.radius;
+      if (upper[0] - lower[0] > circumference) lower[0] = -circumference / 2, upper[0] = circumference / 2;
+    }
+    return surfaceGrid(surface(), lower, upper, 9);
+  }
+
  private:
+  /// The three chart coordinates from x (the selected ones; the distance 0 if not selected); false unless x holds
+  /// both tangential coordinates.
+  bool fullCoordinates(const Eigen::VectorXd& x, Eigen::Vector3d& c) const {
+    if (x.size() != static_cast<Eigen::Index>(selected_.size())) return false;
+    c.setZero();
+    bool tangential[2] = {false, false};
+    for (std::size_t i = 0; i < selected_.size(); ++i) {
+      c[selected_[i]] = x[static_cast<Eigen::Index>(i)];
+      if (selected_[i] < 2) tangential[selected_[i]] = true;
+    }
+    return tangential[0] && tangential[1];
+  }
+
   std::vector<int> selected_;
   std::vector<std::string> names_;  // the selected coordinates' names, in output order
 };

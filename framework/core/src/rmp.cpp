@@ -12,6 +12,7 @@ Workspace::~Workspace() = default;
 Plugin::~Plugin() = default;
 GoalPolicy::~GoalPolicy() = default;
 MapReporting::~MapReporting() = default;
+WorldDrawing::~WorldDrawing() = default;
 ChannelReporting::~ChannelReporting() = default;
 
 std::string LeafPolicy::checkParent(const ParentSpace& parent) const {

@@ -136,6 +136,12 @@ LinkPointMap::LinkPointMap(const RobotModel& robot, const std::string& link, con
 LinkPointMap::LinkPointMap(const RobotModel& robot, int link, const Eigen::Vector3d& offset, int reference)
     : RelativeFrameMap(robot, RelativeFrame(link, offset, Eigen::Matrix3d::Identity(), reference, robot.nv())) {}
 
+bool LinkPointMap::worldFrameAt(const Eigen::VectorXd& x, Pose& world_frame) const {
+  if (frame().reference() >= 0 || x.size() != 3) return false;
+  world_frame = Pose{Eigen::Matrix3d::Identity(), x};
+  return true;
+}
+
 bool LinkPointMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspace* workspace) const {
   RelativeFrameState state;
   if (!frameState(in, workspace, state)) return false;

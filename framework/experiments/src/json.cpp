@@ -49,6 +49,12 @@ JsonWriter& JsonWriter::key(const std::string& name) {
   return *this;
 }
 
+JsonWriter& JsonWriter::raw(const std::string& json_text) {
+  separate();
+  text_ += json_text;
+  return *this;
+}
+
 JsonWriter& JsonWriter::value(double number) {
   if (!std::isfinite(number)) return null();
   separate();

@@ -3,9 +3,11 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "rmpkit/experiments/json.hpp"
+#include "rmpkit/experiments/scene.hpp"
 #include "rmpkit/experiments/summary.hpp"
 
 namespace rmpkit {
@@ -13,6 +15,7 @@ namespace {
 
 constexpr int kMetricsPerMap = 8;
 constexpr std::size_t kMetricKeys = 32;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// One figure of MapReporting::stepMetrics combined over the steps; fixed-size, so that a step does not allocate.
 struct MetricAccumulator {
@@ -47,8 +50,15 @@ struct StepColumn {
   const char* key = nullptr;
   StepMetric::Combine combine = StepMetric::Combine::Min;
   double value = 0.0;
-  int count = 0;  ///< maps that reported it this step
+  int count = 0;             ///< maps that reported it this step
+  bool has_witness = false;  ///< six more columns witness/<key>/a_x ... b_z: the two points of the extreme value
+  Eigen::Vector3d witness[2] = {Eigen::Vector3d::Constant(kNaN), Eigen::Vector3d::Constant(kNaN)};
 };
+
+/// Keeps the figure's witness points with its value (NaN where the map gave none this step).
+void takeWitness(StepColumn& column, const StepMetric& m) {
+  for (int i = 0; i < 2; ++i) column.witness[i] = m.witness[i] ? *m.witness[i] : Eigen::Vector3d::Constant(kNaN);
+}
 
 /// Adds one map's figure to this step's column of its key; a new key gets a column only at the first step
 /// (the header is written then) and within the reserved capacity, so that a step does not allocate.
@@ -58,15 +68,17 @@ void combineStep(std::vector<StepColumn>& columns, const StepMetric& m, bool fir
     if (std::strcmp(c.key, m.key) == 0) slot = &c;
   if (slot == nullptr) {
     if (!first_step || columns.size() == columns.capacity()) return;
-    columns.push_back(StepColumn{m.key, m.combine, 0.0, 0});
+    columns.push_back(StepColumn{m.key, m.combine, 0.0, 0, m.has_witness && m.combine != StepMetric::Combine::Mean});
     slot = &columns.back();
   }
   if (slot->count == 0) {
     slot->value = m.value;
+    takeWitness(*slot, m);
   } else if (slot->combine == StepMetric::Combine::Mean) {
     slot->value += m.value;
   } else if (slot->combine == StepMetric::Combine::Min ? m.value < slot->value : m.value > slot->value) {
     slot->value = m.value;
+    takeWitness(*slot, m);
   }
   ++slot->count;
 }
@@ -113,6 +125,10 @@ Recorder::Recorder(const Configuration& configuration, const std::string& out_di
   s.log.open(out_dir_ + "/log.csv");
   if (!s.log) throw Error(out_dir_ + "/log.csv: error: cannot write the log");
   s.log.precision(10);
+  // What `rmpkit view` draws the run with (the robot, the world, the goals): written once, beside the log.
+  std::ofstream scene(out_dir_ + "/scene.json");
+  scene << sceneJson(configuration) << "\n";
+  if (!scene) throw Error(out_dir_ + "/scene.json: error: cannot write the scene");
 }
 
 Recorder::~Recorder() = default;
@@ -140,7 +156,12 @@ void writeHeader(std::ostream& log, const Configuration& c, Controller& controll
   for (const TargetResult& target : result.targets) log << ",error" << target.path;
   if (c.input_space)
     for (const auto& label : c.input_space->labels) log << ",x" << label;
-  for (const StepColumn& column : step_columns) log << ",metric/" << column.key;
+  for (const StepColumn& column : step_columns) {
+    log << ",metric/" << column.key;
+    if (column.has_witness)
+      for (const char* point : {"a", "b"})
+        for (const char* axis : {"x", "y", "z"}) log << ",witness/" << column.key << "/" << point << "_" << axis;
+  }
   log << "\n";
 }
 
@@ -166,7 +187,13 @@ void writeRow(std::ostream& log, double t, const Eigen::VectorXd& q, const Eigen
   for (double error : target_errors) log << "," << error;
   if (c.input_space)
     for (const auto& coordinate : c.input_space->coordinates) log << "," << data.x(coordinate.node)[coordinate.index];
-  for (const StepColumn& column : step_columns) log << "," << stepValue(column);
+  for (const StepColumn& column : step_columns) {
+    log << "," << stepValue(column);
+    if (!column.has_witness) continue;
+    const bool reported = column.count > 0;
+    for (const Eigen::Vector3d& point : column.witness)
+      for (int i = 0; i < 3; ++i) log << "," << (reported ? point[i] : kNaN);
+  }
   log << "\n";
 }
 

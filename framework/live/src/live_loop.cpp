@@ -1,10 +1,14 @@
 #include "rmpkit/live/live_loop.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <filesystem>
 #include <memory>
 #include <optional>
 
+#include "rmpkit/capabilities.hpp"
 #include "rmpkit/experiments/simulation.hpp"
 #include "rmpkit/live/status_line.hpp"
 #include "live_files.hpp"
@@ -63,6 +67,7 @@ class LiveSession {
     if (options.status_fd >= 0)
       status_ = std::make_unique<StatusPrinter>(snapshot_, groups_, options.status_fd, options.status_period);
     step_limit_ = options.duration > 0.0 ? std::llround(options.duration / dt_) : -1;
+    if (options.frames != nullptr) setUpFrames();
   }
 
   LiveResult run();
@@ -72,6 +77,8 @@ class LiveSession {
   void control(double t) noexcept;
   void afterTick(long long k, double t, std::int64_t wake, std::int64_t step_end, std::int64_t deadline, bool last);
   void publish(long long k, double t, std::int64_t wake) noexcept;
+  void publishFrame(long long k, double t) noexcept;
+  void setUpFrames();
   void finish(LiveResult& result, std::int64_t start);
 
   const Configuration& configuration_;
@@ -99,7 +106,64 @@ class LiveSession {
   bool row_overflow_ = false;
   DurationHistogram lateness_, step_, busy_;
   RunResult run_;
+  // The viewer's frame (options.frames): the mission nodes, each one's P channel (-1: none), the maps that report.
+  std::vector<NodeId> frame_missions_, frame_maps_;
+  std::vector<int> frame_p_channel_;
+  LiveFrame frame_;
 };
+
+void LiveSession::setUpFrames() {
+  const RmpTree& tree = *configuration_.tree;
+  const auto& names = controller_.adapterChannelNames();
+  for (NodeId id : configuration_.mission_nodes) {
+    if (frame_missions_.size() == static_cast<std::size_t>(LiveFrame::kMaxMissions)) break;
+    frame_missions_.push_back(id);
+    const auto at = std::find(names.begin(), names.end(), "P" + tree.node(id).path);
+    frame_p_channel_.push_back(at == names.end() ? -1 : static_cast<int>(at - names.begin()));
+  }
+  for (std::size_t i = 1; i < tree.nodes().size(); ++i)
+    if (tree.nodes()[i].kind == TreeNode::Kind::TaskMap && tree.nodes()[i].reporting)
+      frame_maps_.push_back(static_cast<NodeId>(i));
+}
+
+/// The tick's state for the viewer: q, the mission weights and P, u_H, the closest pair, the safe state.
+void LiveSession::publishFrame(long long k, double t) noexcept {
+  LiveFrame& f = frame_;
+  const TreeData& data = controller_.data();
+  f.tick = k;
+  f.t = t;
+  f.nq = static_cast<int>(std::min<Eigen::Index>(q_.size(), LiveFrame::kMaxQ));
+  for (int i = 0; i < f.nq; ++i) f.q[i] = q_[i];
+  const Eigen::VectorXd& channels = controller_.adapterChannels();
+  f.missions = static_cast<int>(frame_missions_.size());
+  for (int m = 0; m < f.missions; ++m) {
+    f.w[m] = data.weight(frame_missions_[static_cast<std::size_t>(m)]);
+    const int c = frame_p_channel_[static_cast<std::size_t>(m)];
+    f.P[m] = c >= 0 && c < channels.size() ? channels[c] : std::numeric_limits<double>::quiet_NaN();
+  }
+  const Eigen::VectorXd& u = controller_.input();
+  f.nu = static_cast<int>(std::min<Eigen::Index>(u.size(), LiveFrame::kMaxInput));
+  for (int i = 0; i < f.nu; ++i) f.u[i] = u[i];
+  f.clearance = std::numeric_limits<double>::quiet_NaN();
+  f.has_witness = false;
+  StepMetric metrics[8];
+  for (NodeId id : frame_maps_) {
+    if (data.status(id) != NodeStatus::Active && data.status(id) != NodeStatus::NoContribution) continue;
+    const int n = configuration_.tree->node(id).reporting->stepMetrics(data.workspace(id), metrics, 8);
+    for (int j = 0; j < n; ++j) {
+      const StepMetric& m = metrics[j];
+      if (m.key == nullptr || std::strcmp(m.key, "min_clearance_m") != 0) continue;
+      if (!std::isnan(f.clearance) && m.value >= f.clearance) continue;
+      f.clearance = m.value;
+      f.has_witness = m.witness[0] != nullptr && m.witness[1] != nullptr;
+      for (int i = 0; f.has_witness && i < 3; ++i) f.witness[i] = (*m.witness[0])[i], f.witness[3 + i] = (*m.witness[1])[i];
+    }
+  }
+  f.safe = monitor_.safe();
+  f.waiting_for_arm = monitor_.waitingForArm();
+  f.cause = static_cast<int>(monitor_.cause());
+  options_.frames->store(f);
+}
 
 void LiveSession::control(double t) noexcept {
   // The safe state is decided at the end of the previous tick and applied before the pushforward, which reads the
@@ -206,6 +270,7 @@ void LiveSession::afterTick(long long k, double t, std::int64_t wake, std::int64
     }
   }
   publish(k, t, wake);
+  if (options_.frames != nullptr) publishFrame(k, t);
   if (options_.after_tick)
     options_.after_tick(LiveTick{k, t, monitor_.safe(), monitor_.cause(), controller_, *robot_});
 }

@@ -1,5 +1,7 @@
 #include "rmpkit/live/robot_interface.hpp"
 
+#include "rmpkit/live/live_frame.hpp"
+
 #include <ctime>
 
 #include "rmpkit/live/device_input.hpp"
@@ -10,6 +12,16 @@ namespace rmpkit::live {
 // plugin libraries (see rmp.cpp in the core).
 RobotInterface::~RobotInterface() = default;
 DeviceInput::~DeviceInput() = default;
+
+SeqLock<BrowserInputSample>& browserInputChannel() {
+  static SeqLock<BrowserInputSample> channel;
+  return channel;
+}
+
+std::atomic<bool>& browserPageServed() {
+  static std::atomic<bool> served{false};
+  return served;
+}
 
 std::int64_t monotonicNanoseconds() noexcept {
   timespec now{};

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "rmpkit/lie.hpp"
 #include "rmpkit/rmp.hpp"
 
 namespace rmpkit {
@@ -35,6 +36,10 @@ struct StepMetric {
   Combine combine = Combine::Min;
   const char* label_key = nullptr;        ///< optional key for two names kept with the extreme value ("closest_pair")
   const std::string* label[2] = {nullptr, nullptr};  ///< those names (owned by the map; stable while it lives)
+  /// The figure is a distance between two world points (the closest pair's): log.csv gets their columns.
+  bool has_witness = false;
+  /// This step's two points (world, m; owned by the map's workspace), or null where the step has none.
+  const Eigen::Vector3d* witness[2] = {nullptr, nullptr};
 };
 
 /// What a task map can say about itself for reports: figures per step, description lines, coordinate names.
@@ -49,6 +54,19 @@ class MapReporting {
   /// Names of X's coordinates, one per dimension (a surface chart: {"arc", "height"}), for summaries and plots;
   /// empty if the map does not name them.
   virtual std::vector<std::string> coordinateNames() const { return {}; }
+};
+
+/// What a task map can draw of itself in the world, for viewers (`rmpkit view`, the live page): where a point of its
+/// task space lies, and the surface its coordinates chart. Set-up only: may allocate.
+class WorldDrawing {
+ public:
+  virtual ~WorldDrawing();
+  /// The world frame at task-space point x (m): a surface chart gives the surface point at x with the surface's local
+  /// frame (x along the first tangential coordinate, z out of the surface). False where x has no place in the world.
+  virtual bool worldFrameAt(const Eigen::VectorXd& x, Pose& frame) const = 0;
+  /// Polylines of world points (m) drawing the surface over the region around the given task-space points (with a
+  /// margin), e.g. the grid lines of a chart around its targets' goals; empty if the map draws no surface.
+  virtual std::vector<std::vector<Eigen::Vector3d>> surfaceLines(const std::vector<Eigen::VectorXd>& around) const = 0;
 };
 
 /// Figures an adapter or an input source reports every step (log.csv columns, the viewer, the bindings): the

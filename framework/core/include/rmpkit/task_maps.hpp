@@ -70,12 +70,12 @@ class RelativeFrameMap : public TaskMap {
   std::string checkParent(const ParentSpace& parent) const override;
   /// The frame's scratch (the reference's Jacobian), null without a reference.
   std::unique_ptr<Workspace> createWorkspace(const ParentSpace& parent) const override;
+  /// The frame this map reads (its link: the tool a viewer draws the path of).
+  const RelativeFrame& frame() const { return frame_; }
 
  protected:
   /// This step's state of the frame; false without kinematics, or without the workspace a reference needs.
   bool frameState(const TaskMapInput& in, Workspace* workspace, RelativeFrameState& state) const;
-  /// The frame this map reads.
-  const RelativeFrame& frame() const { return frame_; }
 
  private:
   RelativeFrame frame_;
@@ -84,7 +84,7 @@ class RelativeFrameMap : public TaskMap {
 
 /// Position (m) of a point fixed on a link, in the world or in a reference link's frame, R_rᵀ(p − p_r), from the
 /// root: J = 3 x nv point Jacobian (with the reference's motion), J̇ẏ from the kinematics.
-class LinkPointMap : public RelativeFrameMap, public MapReporting {
+class LinkPointMap : public RelativeFrameMap, public MapReporting, public WorldDrawing {
  public:
   /// World position; throws RobotModelError for an unknown link, with the nearest names.
   LinkPointMap(const RobotModel& robot, const std::string& link, const Eigen::Vector3d& offset);
@@ -93,6 +93,10 @@ class LinkPointMap : public RelativeFrameMap, public MapReporting {
   int dim() const override { return 3; }
   bool evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspace* workspace) const override;
   std::vector<std::string> coordinateNames() const override { return {"x", "y", "z"}; }
+  /// The world point x with the world's axes; false for a position in a reference link's frame (it moves).
+  bool worldFrameAt(const Eigen::VectorXd& x, Pose& world_frame) const override;
+  /// None: the world's space has no surface to draw.
+  std::vector<std::vector<Eigen::Vector3d>> surfaceLines(const std::vector<Eigen::VectorXd>&) const override { return {}; }
 };
 
 }  // namespace rmpkit

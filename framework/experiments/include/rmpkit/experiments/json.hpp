@@ -23,6 +23,8 @@ class JsonWriter {
   JsonWriter& value(const std::string& text);
   JsonWriter& value(const char* text) { return value(std::string(text)); }
   JsonWriter& null();
+  /// Inserts json_text, already a complete JSON value, as the next value.
+  JsonWriter& raw(const std::string& json_text);
   JsonWriter& value(const std::vector<double>& numbers);
   JsonWriter& value(const std::vector<std::string>& texts);
   const std::string& text() const { return text_; }

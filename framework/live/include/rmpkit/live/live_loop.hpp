@@ -24,6 +24,7 @@
 #include "rmpkit/configuration.hpp"
 #include "rmpkit/controller.hpp"
 #include "rmpkit/experiments/recorder.hpp"
+#include "rmpkit/live/live_frame.hpp"
 #include "rmpkit/live/robot_interface.hpp"
 #include "rmpkit/live/safety.hpp"
 #include "rmpkit/live/timing.hpp"
@@ -56,6 +57,7 @@ struct LiveOptions {
   std::function<std::string(double t_end)> replay_command;
   std::function<void(const std::string&)> warn;   ///< one-line warnings at set-up (default: none)
   std::function<void(const LiveTick&)> after_tick;  ///< called after every tick, or empty (tests)
+  SeqLock<LiveFrame>* frames = nullptr;  ///< a frame stored after every tick for a viewer (the live page), or null
 };
 
 /// Median, 99th percentile and maximum of a per-tick duration (µs).

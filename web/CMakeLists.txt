@@ -1,0 +1,39 @@
+# The viewer's page, share/rmpkit/viewer.html in the build tree: web/ copied into BUILD/web, its npm packages
+# installed there by `npm ci` from package-lock.json (again only when the lock file changes), then bundled by
+# build.mjs (esbuild). The source tree gets no node_modules. Needs node and npm (Debian's nodejs and npm).
+find_program(RMPKIT_NODE NAMES node nodejs)
+find_program(RMPKIT_NPM NAMES npm)
+if(NOT RMPKIT_NODE OR NOT RMPKIT_NPM)
+  message(WARNING "node or npm not found: the viewer (rmpkit view, rmpkit live --serve) is not built; "
+                  "tools/install_dependencies.sh installs Debian's nodejs and npm")
+  return()
+endif()
+
+set(web_build ${CMAKE_BINARY_DIR}/web)
+file(MAKE_DIRECTORY ${web_build})
+set(viewer_page ${CMAKE_BINARY_DIR}/share/rmpkit/viewer.html)
+file(GLOB viewer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*)
+file(GLOB viewer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*)
+
+add_custom_command(
+  OUTPUT ${web_build}/node_modules/.rmpkit-installed
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json ${web_build}/
+  COMMAND ${RMPKIT_NPM} ci --no-audit --no-fund --loglevel=error
+  COMMAND ${CMAKE_COMMAND} -E touch ${web_build}/node_modules/.rmpkit-installed
+  WORKING_DIRECTORY ${web_build}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json
+  COMMENT "npm ci: the viewer's packages (web/package-lock.json)"
+  VERBATIM)
+
+add_custom_command(
+  OUTPUT ${viewer_page}
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/src ${web_build}/src
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/tests ${web_build}/tests
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/build.mjs ${web_build}/
+  COMMAND ${RMPKIT_NODE} ${web_build}/build.mjs ${CMAKE_BINARY_DIR}/share/rmpkit
+  DEPENDS ${web_build}/node_modules/.rmpkit-installed ${viewer_sources} ${viewer_tests} ${CMAKE_CURRENT_SOURCE_DIR}/build.mjs
+  COMMENT "Bundling the viewer: share/rmpkit/viewer.html"
+  VERBATIM)
+add_custom_target(rmpkit_viewer ALL DEPENDS ${viewer_page})
+install(FILES ${viewer_page} DESTINATION ${CMAKE_INSTALL_DATADIR}/rmpkit)
+set(RMPKIT_VIEWER_BUILT ON PARENT_SCOPE)
