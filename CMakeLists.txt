@@ -56,6 +56,9 @@ include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(RmpkitPlugin)
 
+if(RMPKIT_BUILD_TESTS)
+  enable_testing()  # before web/, whose browser tests register there
+endif()
 add_subdirectory(framework)
 add_subdirectory(web)
 

@@ -87,6 +87,15 @@ target_link_libraries(rmpkit_live_tests PRIVATE rmpkit_test_main rmpkit_test_sup
 add_dependencies(rmpkit_live_tests rmpkit rmpkit_plugins rmpkit_plugin_live_devices rmpkit_plugin_test_kinds)
 catch_discover_tests(rmpkit_live_tests TEST_PREFIX "live: " EXTRA_ARGS --warn NoTests)
 
+# The viewer's C++ side (rmpkit::view): the page's messages, the page template, run views, charts' drawings.
+add_executable(rmpkit_view_tests test_view.cpp)
+target_link_libraries(rmpkit_view_tests PRIVATE rmpkit_test_main rmpkit_test_support rmpkit_view)
+add_dependencies(rmpkit_view_tests rmpkit rmpkit_plugins)
+if(TARGET rmpkit_viewer)
+  add_dependencies(rmpkit_view_tests rmpkit_viewer)
+endif()
+catch_discover_tests(rmpkit_view_tests TEST_PREFIX "view: " EXTRA_ARGS --warn NoTests)
+
 # After `cmake --install`, the installed CLI finds the installed plugins with no environment variable.
 add_test(NAME "install: the installed rmpkit finds its plugins"
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${PROJECT_BINARY_DIR}/install-test

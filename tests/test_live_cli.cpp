@@ -61,7 +61,22 @@ TEST_CASE("rmpkit live: argument problems exit 2 with a message", "[cli][live]")
   CHECK_THAT(run("").err, Catch::StartsWith("rmpkit live: error: missing configuration file\nusage: rmpkit live FILE"));
   CHECK_THAT(run(config + " --rate 0").err, Catch::Contains("--rate: '0' is not a number in [1.000000, 20000.000000]"));
   CHECK_THAT(run(config + " --input joystick").err,
-             Catch::Contains("--input: 'joystick' is not a device; expected keyboard or gamepad"));
+             Catch::Contains("--input: 'joystick' is not a device; expected keyboard, gamepad or browser"));
+  CHECK_THAT(run(config + " --input browser").err,
+             Catch::Contains("--input browser needs --serve [ADDR:]PORT (the page is the device)"));
+  for (const char* serve : {"65536", "127.0.0.1:", "host:x", "[::1]8080", "-1"}) {
+    INFO(serve);
+    const auto refused = run(config + " --serve '" + serve + "'");
+    CHECK(refused.exit_code == 2);
+    CHECK_THAT(refused.err, Catch::Contains("--serve: '"));
+  }
+  CHECK_THAT(run(config + " --serve 65536").err,
+             Catch::Contains("--serve: '65536' is not a port (0 to 65535; 0: any free one) in '65536'"));
+  const auto not_here = run(config + " --serve 10.255.255.1:0 --duration 1 --no-realtime --out " +
+                            rmpkit::test::scratchPath("live_not_here"));
+  CHECK(not_here.exit_code == 2);
+  CHECK_THAT(not_here.err, Catch::Contains("--serve: error: cannot listen on 10.255.255.1:0: "));
+  CHECK_THAT(run(config + " --display-rate 0").err, Catch::Contains("--display-rate: '0' is not a number in [1.000000, 240.000000]"));
   CHECK_THAT(run(config + " --safe stop").err, Catch::Contains("--safe: 'stop' is not a safe behaviour; expected missions_off or brake"));
   CHECK_THAT(run(config + " --frobnicate 1").err, Catch::Contains("unknown option '--frobnicate'"));
   CHECK_THAT(run(config + " --duration").err, Catch::Contains("--duration needs a value"));

@@ -24,7 +24,14 @@ packages=(
   python3-numpy          # the Python module's arrays (also a dependency of python3-matplotlib; named for the module)
   liborocos-kdl-dev      # tests only: an independent kinematics oracle
 )
+# The viewer (rmpkit view, rmpkit live --serve) is bundled from web/ with node and npm at build time: Debian's nodejs and
+# npm, unless the machine already has both commands (a Node.js from elsewhere conflicts with Debian's npm package).
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 if [[ $tests -eq 1 ]]; then
+  # The browser tests of the viewer (web/tests): Debian's Chromium, driven headless by puppeteer-core.
+  packages+=(chromium)
   # The sanitizer build and the fuzzer: clang, and its sanitizer and libFuzzer runtimes (only a Recommends of
   # clang, which --no-install-recommends below leaves out).
   packages+=(clang libclang-rt-14-dev)

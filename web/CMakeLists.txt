@@ -37,3 +37,23 @@ add_custom_command(
 add_custom_target(rmpkit_viewer ALL DEPENDS ${viewer_page})
 install(FILES ${viewer_page} DESTINATION ${CMAKE_INSTALL_DATADIR}/rmpkit)
 set(RMPKIT_VIEWER_BUILT ON PARENT_SCOPE)
+
+# The browser tests (Debian's Chromium through puppeteer-core) and the WebSocket's hostile-client test. Each runs
+# the built rmpkit and writes into BUILD/web-tests/NAME; screenshots land in BUILD/web-tests/*/artifacts.
+if(RMPKIT_BUILD_TESTS)
+  foreach(test replay live websocket)
+    if(test STREQUAL "replay")
+      set(name "viewer: the replay of a run renders in Chromium, scrubs, plots and seeks")
+    elseif(test STREQUAL "live")
+      set(name "viewer: a live session driven from the page in Chromium raises the intended task's weight")
+    else()
+      set(name "viewer: the WebSocket survives hostile clients and counts every message it drops")
+    endif()
+    add_test(NAME "${name}"
+      COMMAND ${RMPKIT_NODE} ${web_build}/tests/${test}.test.mjs $<TARGET_FILE:rmpkit> ${PROJECT_SOURCE_DIR}
+              ${CMAKE_BINARY_DIR}/web-tests/${test}
+      WORKING_DIRECTORY ${web_build})
+    # Chromium's software rendering takes both cores while it draws.
+    set_tests_properties("${name}" PROPERTIES TIMEOUT 300 PROCESSORS 2)
+  endforeach()
+endif()

@@ -3,13 +3,18 @@
 #include <charconv>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <unistd.h>
 
 #include "cli.hpp"
 #include "rmpkit/configuration.hpp"
+#include "rmpkit/experiments/json.hpp"
+#include "rmpkit/experiments/scene.hpp"
 #include "rmpkit/live/live_loop.hpp"
+#include "rmpkit/view/viewer_page.hpp"
+#include "rmpkit/view/web_server.hpp"
 
 namespace rmpkit::cli {
 
@@ -19,11 +24,14 @@ int runLiveCommand(const std::vector<std::string>& args);
 namespace {
 
 const std::string kLiveUsage =
-    "usage: rmpkit live FILE [--input keyboard|gamepad] [--rate HZ] [--duration S] [--out DIR] [--set PATH=VALUE]...\n"
-    "                   [--seed N] [--safe missions_off|brake] [--brake-time S] [--max-overruns N] [--priority P]\n"
+    "usage: rmpkit live FILE [--input keyboard|gamepad|browser] [--serve [ADDR:]PORT] [--display-rate HZ]\n"
+    "                   [--rate HZ] [--duration S] [--out DIR] [--set PATH=VALUE]... [--seed N]\n"
+    "                   [--safe missions_off|brake] [--brake-time S] [--max-overruns N] [--priority P]\n"
     "                   [--no-realtime] [--quiet]\n"
     "  runs the controller at the control rate (simulation.dt, or --rate) until Ctrl-C, --duration or the end of the\n"
-    "  input; --input replaces the configuration's input source with the device (docs/live.md)\n";
+    "  input; --input replaces the configuration's input source with the device; --serve shows the session in the\n"
+    "  browser (127.0.0.1 unless ADDR is given) and makes the page the input device unless --input says otherwise\n"
+    "  (docs/live.md)\n";
 
 // Set by the SIGINT/SIGTERM handler, read by the control loop: a lock-free atomic is async-signal-safe.
 std::atomic<bool> g_stop{false};
@@ -39,7 +47,34 @@ struct LiveArguments {
   std::optional<double> rate;
   live::LiveOptions options;
   bool quiet = false;
+  std::optional<view::WebServerOptions> serve;  ///< --serve: where, and the token off the loopback
+  double display_rate = 30.0;                   ///< Hz, --display-rate
 };
+
+bool loopback(const std::string& address) {
+  return address.rfind("127.", 0) == 0 || address == "::1" || address == "localhost";
+}
+
+/// "PORT", "ADDR:PORT" or "[ADDR6]:PORT" into the server's options.
+view::WebServerOptions serveArgument(const std::string& text) {
+  view::WebServerOptions serve;
+  std::string port = text;
+  if (!text.empty() && text.front() == '[') {
+    const std::size_t close = text.find("]:");
+    if (close == std::string::npos) throw UsageError("--serve: '" + text + "' is not [ADDR]:PORT\n" + kLiveUsage);
+    serve.address = text.substr(1, close - 1);
+    port = text.substr(close + 2);
+  } else if (const std::size_t colon = text.rfind(':'); colon != std::string::npos) {
+    serve.address = text.substr(0, colon);
+    port = text.substr(colon + 1);
+  }
+  if (serve.address == "localhost") serve.address = "127.0.0.1";
+  if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos || std::stoi(port) > 65535)
+    throw UsageError("--serve: '" + port + "' is not a port (0 to 65535; 0: any free one) in '" + text + "'\n" + kLiveUsage);
+  serve.port = static_cast<unsigned short>(std::stoi(port));
+  if (!loopback(serve.address)) serve.token = view::randomToken();
+  return serve;
+}
 
 double numberArgument(const std::string& option, const std::string& text, double low, double high) {
   char* end = nullptr;
@@ -68,9 +103,11 @@ bool valueOption(LiveArguments& parsed, const std::string& arg, const std::strin
   else if (arg == "--brake-time") o.brake_time = numberArgument(arg, value, 1e-3, 100.0);
   else if (arg == "--max-overruns") o.max_overruns = integerArgument(arg, value, 0, 1LL << 40);
   else if (arg == "--priority") o.priority = static_cast<int>(integerArgument(arg, value, 1, 99));
+  else if (arg == "--serve") parsed.serve = serveArgument(value);
+  else if (arg == "--display-rate") parsed.display_rate = numberArgument(arg, value, 1.0, 240.0);
   else if (arg == "--input") {
-    if (value != "keyboard" && value != "gamepad")
-      throw UsageError("--input: '" + value + "' is not a device; expected keyboard or gamepad\n" + kLiveUsage);
+    if (value != "keyboard" && value != "gamepad" && value != "browser")
+      throw UsageError("--input: '" + value + "' is not a device; expected keyboard, gamepad or browser\n" + kLiveUsage);
     parsed.input = value;
   } else if (arg == "--safe") {
     if (value != "missions_off" && value != "brake")
@@ -104,6 +141,9 @@ LiveArguments parseLiveArguments(const std::vector<std::string>& args) {
     }
   }
   if (parsed.file.empty()) throw UsageError("missing configuration file\n" + kLiveUsage);
+  if (parsed.input == "browser" && !parsed.serve)
+    throw UsageError("--input browser needs --serve [ADDR:]PORT (the page is the device)\n" + kLiveUsage);
+  if (parsed.serve && parsed.input.empty()) parsed.input = "browser";
   return parsed;
 }
 
@@ -152,8 +192,43 @@ void printResult(const live::LiveResult& r, const std::string& out_dir) {
   for (const auto& e : r.events)
     std::cout << "  t = " << e.t << " s: " << live::safetyEventName(e.kind) << " (" << live::safetyCauseName(e.cause)
               << ")\n";
-  std::cout << "wrote " << out_dir << "/summary.json, log.csv, input.csv, timing.csv, events.csv; replay: " << out_dir
+  std::cout << "wrote " << out_dir << "/summary.json, log.csv, scene.json, input.csv, timing.csv, events.csv; replay: " << out_dir
             << "/replay.sh" << (r.replay_exact ? "" : " (exact up to the first safe tick)") << "\n";
+}
+
+/// The live page's server for the session: the page with the scene, listening before the device starts.
+std::unique_ptr<view::WebServer> startServer(const LiveArguments& parsed, const Configuration& config,
+                                             live::SeqLock<live::LiveFrame>& frames, live::LiveOptions& options) {
+  view::WebServerOptions serve = *parsed.serve;
+  serve.display_rate_hz = parsed.display_rate;
+  serve.input_dim = config.input ? config.input->dim() : 0;
+  const std::string data = "{\"mode\":\"live\",\"title\":" +
+                           JsonWriter::quote("rmpkit live: " + std::filesystem::path(parsed.file).filename().string()) +
+                           ",\"scene\":" + sceneJson(config) + ",\"live\":{\"input_rate_hz\":50,\"display_rate_hz\":" +
+                           shortest(parsed.display_rate) + "}}";
+  auto server = std::make_unique<view::WebServer>(serve, view::viewerPage(data), frames);
+  options.frames = &frames;
+  if (!serve.token.empty())
+    std::cerr << "rmpkit live: warning: serving on " << serve.address
+              << ", not only to this machine: anyone who can reach it and has the URL (with its access token) can "
+                 "drive the robot\n";
+  std::cout << "rmpkit live: the session is at " << server->url() << std::endl;
+  return server;
+}
+
+/// What the page's server counted, printed and written to DIR/web.json.
+void finishServer(const view::WebServer& server, const std::string& out_dir, bool quiet) {
+  const view::WebServerStats s = server.stats();
+  const std::uint64_t dropped = s.malformed + s.wrong_dimension + s.non_finite + s.too_large + s.rate_limited +
+                                s.not_in_control;
+  if (!quiet)
+    std::cout << "web: " << s.connections << " pages, " << s.accepted << " input messages used, " << dropped
+              << " dropped (malformed " << s.malformed << ", wrong dimension " << s.wrong_dimension << ", non-finite "
+              << s.non_finite << ", too large " << s.too_large << ", over the rate " << s.rate_limited
+              << ", not in control " << s.not_in_control << "), " << s.rejected_token << " without the token; frames "
+              << s.frames_sent << " sent, " << s.frames_skipped << " skipped for slow pages\n";
+  std::ofstream out(out_dir + "/web.json");
+  out << s.json() << "\n";
 }
 
 }  // namespace
@@ -188,11 +263,18 @@ int runLiveCommand(const std::vector<std::string>& args) {
   sigaction(SIGTERM, &action, &old_term);
   live::LiveResult result;
   std::optional<std::string> failure;
+  live::SeqLock<live::LiveFrame> frames;
+  std::unique_ptr<view::WebServer> server;
   try {
+    if (parsed.serve) server = startServer(parsed, config, frames, options);
     result = live::runLive(config, options);
   } catch (const Error& error) {
     // Printed here, while the configuration (and the plugin library that may have thrown it) is still loaded.
     failure = error.what();
+  }
+  if (server) {
+    server->stop();
+    if (!failure) finishServer(*server, out_dir, parsed.quiet);
   }
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);

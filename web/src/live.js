@@ -1,5 +1,6 @@
 // A live session in the browser: the state streamed over a WebSocket at the display's rate, and the page as the
-// operator's input device (keyboard, or a gamepad through the Gamepad API) sending u_H at a fixed rate.
+// operator's input device (keyboard, or a gamepad through the Gamepad API) sending u_H at a fixed rate: with every
+// frame (the server's display rate), on every key event, and at 50 Hz from the page's timer.
 import { hudText } from './replay.js';
 
 const WINDOW_S = 30;  // the plots show the last 30 s
@@ -79,9 +80,11 @@ export class LiveSession {
       else if (key === 'h') { if (!event.repeat) this.hold = !this.hold; }
       else this.held.add(key);
       if (key.startsWith('Arrow') || key === ' ') event.preventDefault();
+      if (!event.repeat) this.sendInput();  // at once, besides the fixed rate
     });
     window.addEventListener('keyup', (event) => {
       this.held.delete(event.key.length === 1 ? event.key.toLowerCase() : event.key);
+      this.sendInput();
     });
     window.addEventListener('blur', () => this.held.clear());  // keys released while away are never seen
   }
@@ -108,7 +111,7 @@ export class LiveSession {
   }
 
   sendInput() {
-    if (this.socket.readyState !== 1) return;
+    if (!this.socket || this.socket.readyState !== 1) return;
     const pad = gamepadDirections(this.dim);
     let u = keyDirections(this.held, this.dim);
     if (pad && pad.u.some((v) => v !== 0)) u = pad.u;
@@ -127,6 +130,9 @@ export class LiveSession {
     }
     if (frame.type !== 'frame') return;
     ++this.frames;
+    // Input goes back with every frame (the server's display clock) as well as on the page's own timer, which a
+    // browser slows down in a page it thinks is not watched.
+    this.sendInput();
     this.last = frame;
     this.scene.setFrame(frame.q, frame.t, frame.witness || null);
     const c = this.columns;
@@ -134,8 +140,14 @@ export class LiveSession {
     this.missions.forEach((n, k) => { c['weight' + n].push(frame.w[k]); c['P' + n].push(frame.P[k]); });
     for (let i = 0; i < this.dim; ++i) c['u/' + i].push(frame.u[i]);
     while (c.t.length > 1 && c.t[c.t.length - 1] - c.t[0] > WINDOW_S) for (const key in c) c[key].shift();
-    this.plots.setData(c);
-    this.plots.setTime(frame.t);
+    // The plots twice a second: their drawing is the page's largest cost by far (a software-rendered page that
+    // redrew them with every frame fell behind the stream and was ended by the browser).
+    const now = performance.now();
+    if (!this.plotted || now - this.plotted > 500) {
+      this.plotted = now;
+      this.plots.setData(c);
+      this.plots.setTime(frame.t);
+    }
     const hud = { 'metric/min_clearance_m': [frame.clearance] };
     this.missions.forEach((n, j) => { hud['weight' + n] = [frame.w[j]]; });
     this.ui.hud.textContent = hudText(this.data.scene, hud, 0, frame.t) +

@@ -41,9 +41,10 @@ export class Plots {
     for (const plot of this.plots) plot.uplot.setData(this.arrays(plot.spec, columns));
   }
 
+  /// The plot's arrays: copies, as uPlot keeps what it is given and the live page's columns grow and shrink.
   arrays(spec, columns) {
     const t = columns.t || [];
-    return [t, ...spec.present.map((c) => columns[c])];
+    return [t.slice(), ...spec.present.map((c) => columns[c].slice())];
   }
 
   create(columns) {

@@ -134,7 +134,7 @@ class RobotView {
 
 export function buildScene(canvas, data) {
   const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(window.devicePixelRatio || 1);
+  renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
   const world = new THREE.Scene();
   world.background = new THREE.Color(0xf4f5f7);
   const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 200);
@@ -201,10 +201,19 @@ export function buildScene(canvas, data) {
   }
   function render() {
     resize();
-    controls.update();
     renderer.render(world, camera);
   }
-  renderer.setAnimationLoop(render);
+  // Drawn on demand (a new frame, the camera moved, a toggle): a software-rendered page keeps its thread free for the
+  // operator's input.
+  let dirty = true;
+  const redraw = () => { dirty = true; };
+  controls.addEventListener('change', redraw);
+  window.addEventListener('resize', redraw);
+  renderer.setAnimationLoop(() => {
+    if (!dirty) return;
+    dirty = false;
+    render();
+  });
 
   return {
     /// Sets the state of one instant (drawn at the next animation frame): q, time (moving obstacles), the closest
@@ -225,16 +234,18 @@ export function buildScene(canvas, data) {
       } else {
         closest.visible = false;
       }
+      redraw();
     },
     /// Draws the tool's path through the given positions [x0, y0, z0, ...].
     setPath(points) {
       path.geometry.setAttribute('position', new THREE.Float32BufferAttribute(points, 3));
       path.geometry.computeBoundingSphere();
+      redraw();
     },
     toolLink: data.robot && data.robot.tool_links.length ? data.robot.tool_links[0] : null,
-    showVisual: (on) => robot && robot.showVisual(on),
-    showCollision: (on) => robot && robot.showCollision(on),
-    showPath: (on) => { path.visible = on; },
+    showVisual: (on) => { if (robot) robot.showVisual(on); redraw(); },
+    showCollision: (on) => { if (robot) robot.showCollision(on); redraw(); },
+    showPath: (on) => { path.visible = on; redraw(); },
     linkWorldPosition(name) {
       const p = robot && robot.linkWorldPosition(name);
       return p ? [p.x, p.y, p.z] : null;

@@ -292,6 +292,7 @@ void SocketSession::read() {
 void SocketSession::onRead(beast::error_code error, std::size_t) {
   if (error) {
     if (error == websocket::error::message_too_big) bump(server_.counters.too_large);
+    if (error == beast::error::timeout) bump(server_.counters.clients_timed_out);  // no pong, nothing read
     close();
     return;
   }
@@ -407,6 +408,8 @@ void Server::onHttp(const std::shared_ptr<beast::tcp_stream>& stream, const std:
     response->result(http::status::forbidden);
     response->set(http::field::content_type, "text/plain");
     response->body() = "rmpkit live: this page needs the access token rmpkit printed (its URL ends in ?token=...)\n";
+  } else if (path == "/favicon.ico") {
+    response->result(http::status::no_content);  // none: the browser asks on its own
   } else if (request.method() == http::verb::get && (path == "/" || path == "/index.html")) {
     response->result(http::status::ok);
     response->set(http::field::content_type, "text/html; charset=utf-8");
