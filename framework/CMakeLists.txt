@@ -13,10 +13,12 @@ add_library(rmpkit_core SHARED
   core/src/config/tree_section.cpp
   core/src/config/world_section.cpp
   core/src/config/yaml_reader.cpp
+  core/src/async_ik.cpp
   core/src/configuration.cpp
   core/src/controller.cpp
   core/src/errors.cpp
   core/src/input_space.cpp
+  core/src/inverse_kinematics.cpp
   core/src/kinematics.cpp
   core/src/leaves.cpp
   core/src/lie.cpp

@@ -61,6 +61,7 @@ add_executable(rmpkit_tests
   test_cli_robot.cpp
   test_cli_step.cpp
   test_config.cpp
+  test_inverse_kinematics.cpp
   test_kdl_oracle.cpp
   test_kinematics.cpp
   test_lie.cpp
@@ -70,6 +71,7 @@ add_executable(rmpkit_tests
   test_robot_model.cpp
   test_task_maps.cpp
   test_tree.cpp
+  test_triple_buffer.cpp
 )
 target_link_libraries(rmpkit_tests PRIVATE rmpkit_test_main rmpkit_test_support rmpkit_kdl_oracle urdfdom::urdfdom_model)
 add_dependencies(rmpkit_tests rmpkit rmpkit_robot_loop)

@@ -1,5 +1,5 @@
 // Closed loops on the configurations users run (configs/examples): the Panda reaching 100 seeded random
-// poses inside its joint limits, the planar arm settling at the closest point to a target out of reach, the
+// poses inside its joint limits (96 by the reactive tree alone, all 100 with IK guidance), the planar arm settling at the closest point to a target out of reach, the
 // free flyer turning by 170 degrees, and the summary's `targets` entries checked against the log.
 #include <algorithm>
 #include <cmath>
@@ -53,73 +53,130 @@ std::vector<std::vector<double>> readLog(const std::string& file, std::vector<st
 
 }  // namespace
 
+namespace {
+
+/// One random pose problem: a start inside the limits and a goal pose of the hand, reached at goal_q.
+struct PoseTrial {
+  Eigen::VectorXd start, goal_q;
+  Pose goal;
+};
+
+/// How a run of one trial ended, measured from the final state.
+struct PoseOutcome {
+  RunResult result;
+  double position_error = 0.0, rotation_error = 0.0;
+  double closest_to_limit = 0.0;  ///< rad: the nearest any joint ended to one of its limits
+  bool reached() const { return position_error < 1e-3 && rotation_error < 0.01; }
+};
+
 // Starts and goals are drawn around the Panda's ready posture (±0.8 rad per joint, kept 0.2 rad inside the
 // limits); each goal pose is the hand's pose at a drawn configuration, so it is reachable inside the limits.
-TEST_CASE("the Panda reaches 100 seeded random poses from random starts and never leaves its limits",
-          "[closed_loop][panda]") {
-  const std::string config = test::sourcePath("configs/examples/panda_pose.yaml");
-  const auto robot = test::loadRobot("panda/panda.urdf");
+std::vector<PoseTrial> drawPoseTrials(const RobotModel& robot, int count) {
   const Eigen::VectorXd ready = (Eigen::VectorXd(7) << 0, -0.785398, 0, -2.356194, 0, 1.570796, 0.785398).finished();
-  auto registry = std::make_shared<PluginRegistry>();
-  registry->loadDefaults();
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> offset(-0.8, 0.8);
-  const int tcp = robot->linkIndex("panda_hand_tcp");
-  const int trials = test::sampleCount(100, 20);
-  int reached = 0;
-  std::ostringstream misses;
-  for (int trial = 0; trial < trials; ++trial) {
-    Eigen::VectorXd start(7), goal_q(7);
+  Kinematics kinematics(robot);
+  std::vector<PoseTrial> trials;
+  for (int trial = 0; trial < count; ++trial) {
+    PoseTrial drawn{Eigen::VectorXd(7), Eigen::VectorXd(7), Pose{}};
     for (int i = 0; i < 7; ++i) {
-      const JointLimits& limits = robot->joints()[static_cast<std::size_t>(i)].limits;
-      start[i] = std::clamp(ready[i] + offset(rng), limits.lower + 0.2, limits.upper - 0.2);
-      goal_q[i] = std::clamp(ready[i] + offset(rng), limits.lower + 0.2, limits.upper - 0.2);
+      const JointLimits& limits = robot.joints()[static_cast<std::size_t>(i)].limits;
+      drawn.start[i] = std::clamp(ready[i] + offset(rng), limits.lower + 0.2, limits.upper - 0.2);
+      drawn.goal_q[i] = std::clamp(ready[i] + offset(rng), limits.lower + 0.2, limits.upper - 0.2);
     }
-    Kinematics kinematics(*robot);
-    kinematics.update(goal_q, Eigen::VectorXd::Zero(7));
-    const Pose goal = kinematics.linkPose(tcp);
-    const Eigen::Vector3d yaw_pitch_roll = goal.R.eulerAngles(2, 1, 0);
-    LoadOptions options;
-    options.registry = registry;
-    options.overrides = {"robot.q0=" + test::yamlList(start), "tree.hand.reach.params.goal=" + test::yamlList(goal.t),
-                         "tree.wrist.params.goal_rpy=" + test::yamlList(yaw_pitch_roll.reverse())};
-    const Configuration experiment = loadConfiguration(config, options);
-    const RunResult result = runExperiment(experiment, RunOptions{});
-    INFO("trial " << trial << ", start " << test::yamlList(start) << ", goal configuration " << test::yamlList(goal_q));
-    REQUIRE(result.ok);
-    CHECK(result.joint_limit_violations == 0);
-    CHECK(result.fault_events == 0);
+    kinematics.update(drawn.goal_q, Eigen::VectorXd::Zero(7));
+    drawn.goal = kinematics.linkPose(robot.linkIndex("panda_hand_tcp"));
+    trials.push_back(drawn);
+  }
+  return trials;
+}
 
-    // The errors measured here from the final state, not taken from the run's own bookkeeping.
-    kinematics.update(result.final_q, result.final_qd);
-    const double position_error = (kinematics.linkPose(tcp).t - goal.t).norm();
-    const double rotation_error = so3Log(goal.R.transpose() * kinematics.linkPose(tcp).R).norm();
-    const TargetResult& reach = targetAt(result, "/tree/hand/reach");
-    const TargetResult& align = targetAt(result, "/tree/wrist/align");
-    CHECK(reach.final_error == Approx(position_error).margin(1e-9));
-    CHECK(align.final_error == Approx(rotation_error).margin(1e-9));
-    if (position_error < 1e-3 && rotation_error < 0.01) {
-      ++reached;
-      CHECK(reach.reach_time_s.has_value());
-      CHECK(align.reach_time_s.has_value());
-    } else {
+/// Runs config (panda_pose.yaml or panda_pose_ik.yaml) on one trial, the goal set on every node that names it.
+PoseOutcome runPoseTrial(const std::string& config, const std::shared_ptr<PluginRegistry>& registry,
+                         const RobotModel& robot, const PoseTrial& trial, bool guided) {
+  const std::string rpy = test::yamlList(trial.goal.R.eulerAngles(2, 1, 0).reverse());
+  LoadOptions options;
+  options.registry = registry;
+  options.overrides = {"robot.q0=" + test::yamlList(trial.start), "tree.hand.reach.params.goal=" + test::yamlList(trial.goal.t),
+                       "tree.wrist.params.goal_rpy=" + rpy};
+  if (guided) {
+    options.overrides.push_back("tree.guide.params.ik_position=" + test::yamlList(trial.goal.t));
+    options.overrides.push_back("tree.guide.params.ik_orientation_rpy=" + rpy);
+  }
+  PoseOutcome outcome{runExperiment(loadConfiguration(config, options), RunOptions{})};
+  const int tcp = robot.linkIndex("panda_hand_tcp");
+  Kinematics kinematics(robot);
+  kinematics.update(outcome.result.final_q, outcome.result.final_qd);
+  outcome.position_error = (kinematics.linkPose(tcp).t - trial.goal.t).norm();
+  outcome.rotation_error = so3Log(trial.goal.R.transpose() * kinematics.linkPose(tcp).R).norm();
+  outcome.closest_to_limit = 1e9;
+  for (int i = 0; i < 7; ++i) {
+    const JointLimits& limits = robot.joints()[static_cast<std::size_t>(i)].limits;
+    outcome.closest_to_limit = std::min({outcome.closest_to_limit, outcome.result.final_q[i] - limits.lower,
+                                         limits.upper - outcome.result.final_q[i]});
+  }
+  return outcome;
+}
+
+/// The checks every run makes: it ran, inside the limits, without faults, and its targets report what was measured.
+void checkPoseRun(const PoseOutcome& outcome) {
+  REQUIRE(outcome.result.ok);
+  CHECK(outcome.result.joint_limit_violations == 0);
+  CHECK(outcome.result.fault_events == 0);
+  const TargetResult& reach = targetAt(outcome.result, "/tree/hand/reach");
+  const TargetResult& align = targetAt(outcome.result, "/tree/wrist/align");
+  CHECK(reach.final_error == Approx(outcome.position_error).margin(1e-9));
+  CHECK(align.final_error == Approx(outcome.rotation_error).margin(1e-9));
+  if (outcome.reached()) {
+    CHECK(reach.reach_time_s.has_value());
+    CHECK(align.reach_time_s.has_value());
+  }
+}
+
+}  // namespace
+
+// Both configurations on the same seeded draws: panda_pose.yaml (a purely reactive tree) and panda_pose_ik.yaml (the
+// same tree with rmp/posture's goal from inverse kinematics of the pose goal).
+TEST_CASE("the Panda reaches 100 seeded random poses from random starts with IK guidance and never leaves its limits",
+          "[closed_loop][panda][ik]") {
+  const std::string reactive = test::sourcePath("configs/examples/panda_pose.yaml");
+  const std::string guided = test::sourcePath("configs/examples/panda_pose_ik.yaml");
+  const auto robot = test::loadRobot("panda/panda.urdf");
+  auto registry = std::make_shared<PluginRegistry>();
+  registry->loadDefaults();
+  const std::vector<PoseTrial> trials = drawPoseTrials(*robot, test::sampleCount(100, 20));
+  const int count = static_cast<int>(trials.size());
+  int reached = 0, reached_guided = 0, rescued = 0;
+  std::ostringstream misses;
+  for (int trial = 0; trial < count; ++trial) {
+    INFO("trial " << trial << ", start " << test::yamlList(trials[trial].start) << ", goal configuration "
+                  << test::yamlList(trials[trial].goal_q));
+    const PoseOutcome without = runPoseTrial(reactive, registry, *robot, trials[trial], false);
+    checkPoseRun(without);
+    const PoseOutcome with = runPoseTrial(guided, registry, *robot, trials[trial], true);
+    checkPoseRun(with);
+    reached += without.reached();
+    reached_guided += with.reached();
+    CHECK(with.position_error < 1e-3);
+    CHECK(with.rotation_error < 0.01);
+    if (!without.reached()) {
       // A miss must be the known local minimum: a joint held in its limit band (it stays there with more time).
-      double closest = 1e9;
-      for (int i = 0; i < 7; ++i) {
-        const JointLimits& limits = robot->joints()[static_cast<std::size_t>(i)].limits;
-        closest = std::min({closest, result.final_q[i] - limits.lower, limits.upper - result.final_q[i]});
-      }
-      CHECK(closest < 0.2);
-      misses << "trial " << trial << ": " << position_error << " m, " << rotation_error << " rad, a joint "
-             << closest << " rad from its limit\n";
+      CHECK(without.closest_to_limit < 0.2);
+      rescued += with.reached();
+      misses << "trial " << trial << ": " << without.position_error << " m, " << without.rotation_error
+             << " rad, a joint " << without.closest_to_limit << " rad from its limit; with IK guidance "
+             << with.position_error << " m, " << with.rotation_error << " rad\n";
     }
   }
   INFO(misses.str());
-  // Issue #4 asks for all 100; this tree does not get there (measured 96 for this seed). The misses end at rest
-  // against the elbow's (joint 4's) upper limit, the nearly straight arm, where the six other joints are singular:
-  // a local minimum of a reactive policy, checked above. This project's floor is 95 of 100 (19 of the first 20
-  // in the sanitizer pass, which runs only those).
-  CHECK(reached >= trials - trials / 20);
+  // Without guidance: issue #4's floor of 95 of 100 (measured 96 for this seed; 19 of the first 20 in the sanitizer
+  // pass, which runs only those). The misses end at rest against the elbow's (joint 4's) upper limit, the nearly
+  // straight arm: a local minimum of a reactive policy, checked above. With guidance (issue #23): every one, and
+  // the draws must hold misses of the reactive tree for that to show anything.
+  CHECK(reached >= count - count / 20);
+  CHECK(reached < count);
+  CHECK(reached_guided == count);
+  CHECK(rescued == count - reached);
 }
 
 TEST_CASE("the planar arm given a target out of reach settles at the closest point without oscillating",

@@ -1,4 +1,5 @@
-// Forward kinematics, Jacobians and J̇q̇ of serial arms against orocos KDL, an independent implementation.
+// Forward kinematics, Jacobians and J̇q̇ of serial arms against orocos KDL, an independent implementation, and the
+// inverse kinematics' answers checked by KDL's forward kinematics.
 #include <random>
 
 #include <catch2/catch.hpp>
@@ -8,7 +9,9 @@
 #include <kdl/tree.hpp>
 #include <urdf_parser/urdf_parser.h>
 
+#include "rmpkit/inverse_kinematics.hpp"
 #include "rmpkit/kinematics.hpp"
+#include "rmpkit/lie.hpp"
 #include "support/test_support.hpp"
 
 using namespace rmpkit;
@@ -104,4 +107,37 @@ TEST_CASE("Panda kinematics agree with orocos KDL", "[kinematics][kdl]") {
 
 TEST_CASE("planar arm kinematics agree with orocos KDL", "[kinematics][kdl]") {
   compareWithKdl("planar_3link/planar_3link.urdf", "tool", 23);
+}
+
+// The goal pose and the check of the answer both come from KDL's forward kinematics, not from rmpkit's.
+TEST_CASE("IkSolver's Panda solutions put KDL's hand on the goal pose to 1e-9", "[ik][kdl]") {
+  const std::string path = test::sourcePath("robots/panda/panda.urdf");
+  const RobotModel model = RobotModel::fromUrdfFile(path);
+  const KDL::Chain chain = kdlChain(path, "panda_hand_tcp");
+  const int nj = static_cast<int>(chain.getNrOfJoints());
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  const auto kdlPose = [&](const Eigen::VectorXd& q) {
+    KDL::JntArray q_kdl(nj);
+    q_kdl.data = q.head(nj);
+    KDL::Frame frame;
+    REQUIRE(fk.JntToCart(q_kdl, frame) >= 0);
+    Pose pose;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) pose.R(r, c) = frame.M(r, c);
+    pose.t = Eigen::Vector3d(frame.p.x(), frame.p.y(), frame.p.z());
+    return pose;
+  };
+  const IkSolver solver(model);
+  std::mt19937 rng(24);
+  for (int trial = 0; trial < test::sampleCount(10, 3); ++trial) {
+    const Eigen::VectorXd target = test::randomConfiguration(model, rng), start = test::randomConfiguration(model, rng);
+    const Pose goal_pose = kdlPose(target);
+    const FrameGoal goal{model.linkIndex("panda_hand_tcp"), Eigen::Vector3d::Zero(), goal_pose.t, goal_pose.R};
+    const IkSolution solution = solver.solve(goal, start, start);
+    INFO("trial " << trial);
+    REQUIRE(solution.reached);
+    const Pose reached = kdlPose(solution.q);
+    CHECK((reached.t - goal_pose.t).norm() < 1e-9);
+    CHECK(so3Log(goal_pose.R.transpose() * reached.R).norm() < 1e-9);
+  }
 }
