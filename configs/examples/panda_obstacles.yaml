@@ -1,5 +1,6 @@
 # The Panda's hand reaches past a table, a post, a wedge (an STL mesh) and a ball that swings through the
-# arm's path, avoiding them and itself (map/collision + rmp/collision_avoidance).
+# arm's path, avoiding them and itself (map/collision + rmp/collision_avoidance), guided by the IK solution of
+# its goal (rmp/posture with ik_link).
 #   build/bin/rmpkit run configs/examples/panda_obstacles.yaml
 #   build/bin/rmpkit describe configs/examples/panda_obstacles.yaml    # lists the pairs that are checked
 robot:
@@ -42,6 +43,16 @@ tree:
   posture:
     type: rmp/posture
     params: {goal: [0.0, -0.785398, 0.0, -2.356194, 0.0, 1.570796, 0.785398], metric: 0.02}
+  # Global guidance (rmp/posture with ik_link): q0 is the IK solution of the hand's goal nearest the ready posture.
+  # The IK knows no obstacles, so its metric is small (0.01) against collision avoidance's: it only guides the
+  # redundancy, and the ready posture above still holds the wrist.
+  guide:
+    type: rmp/posture
+    params:
+      goal: [0.0, -0.785398, 0.0, -2.356194, 0.0, 1.570796, 0.785398]
+      ik_link: panda_hand_tcp
+      ik_position: [0.5, 0.25, 0.3]
+      metric: 0.01
   joints:
     type: map/joint_subset
     children:
