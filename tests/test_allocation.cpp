@@ -1,10 +1,14 @@
-// The control step allocates nothing: heap allocations are counted over 1000 steps of realistic trees, and over
-// the whole inspection missions with task adaptation and the simulated operator running.
+// The control step allocates nothing: heap allocations are counted over 1000 steps of realistic trees, over
+// the whole inspection missions with task adaptation and the simulated operator running, and over the IK-guided
+// examples before and after a new goal.
 #include <limits>
 #include <random>
 
 #include <catch2/catch.hpp>
 
+#include "rmpkit/async_ik.hpp"
+#include "rmpkit/configuration.hpp"
+#include "rmpkit/controller.hpp"
 #include "rmpkit/leaves.hpp"
 #include "rmpkit/experiments/simulation.hpp"
 #include "rmpkit/task_maps.hpp"
@@ -122,5 +126,33 @@ TEST_CASE("the inspection missions allocate nothing per step, with the adapter, 
     CHECK(allocations == 0);
     CHECK(run.fault_events == 0);
     if (test::sampleCount(1, 0) == 1) CHECK(run.stop_reason == "input_done");  // the operator visited every task
+  }
+}
+
+// rmp/posture with ik_link: the IK runs when the tree is built and on its worker after retarget(); the steps that
+// follow, the one that takes up the new goal included, allocate nothing (counted with the worker idle, waiting).
+TEST_CASE("the IK-guided examples allocate nothing per step, also when a new goal is taken up", "[allocation][ik]") {
+  for (const char* config : {"configs/examples/panda_pose_ik.yaml", "configs/examples/panda_obstacles.yaml"}) {
+    INFO(config);
+    const Configuration experiment = loadConfiguration(test::sourcePath(config));
+    Controller controller(experiment);
+    const TreeNode& guide = experiment.tree->node(*experiment.tree->findNode("/tree/guide"));
+    const auto* guided = dynamic_cast<const IkGuided*>(guide.leaf.get());
+    REQUIRE(guided != nullptr);
+    Eigen::VectorXd q = experiment.q0, v = experiment.qd0;
+    const double dt = controller.dt();
+    const auto run = [&](int from, int steps) {
+      test::startCountingAllocations();
+      for (int k = from; k < from + steps; ++k) {
+        v += dt * controller.step(q, v, k * dt);
+        experiment.robot->integrate(q, v, dt, q);
+      }
+      return test::stopCountingAllocations();
+    };
+    controller.step(q, v, 0.0);  // warm-up outside the count
+    CHECK(run(1, 500) == 0);
+    guided->waitForGoal(guided->retarget(Eigen::Vector3d(0.4, -0.2, 0.4), std::nullopt, q));
+    CHECK(run(501, 500) == 0);
+    CHECK(controller.data().faultsThisStep().empty());
   }
 }

@@ -173,3 +173,34 @@ TEST_CASE("IkSolver refuses malformed goals and configurations by message", "[ik
   REQUIRE_THROWS_WITH(solver.solve(goal, q, q),
                       "inverse kinematics: link index 99 is not a link of robot '" + robot->name() + "'");
 }
+
+// The descent relies on ∂r/∂v; checked here by central differences along each velocity coordinate, q ⊕ ±ε eᵢ.
+TEST_CASE("IkSolver's residual Jacobian matches finite differences on fixed and floating bases", "[ik]") {
+  for (const auto& [file, link] : {std::pair{"panda/panda.urdf", "panda_hand_tcp"},
+                                   {"free_flyer/inspection_drone.urdf", "tool_tip"}}) {
+    const auto robot = test::loadRobot(file);
+    const IkSolver solver(*robot);
+    Kinematics kinematics(*robot);
+    std::mt19937 rng(17);
+    for (int trial = 0; trial < 5; ++trial) {
+      const Eigen::VectorXd q = test::randomConfiguration(*robot, rng);
+      const FrameGoal goal = goalAt(*robot, robot->linkIndex(link), test::randomConfiguration(*robot, rng), true, true);
+      Eigen::VectorXd r, r_plus, r_minus, q_plus(q.size()), q_minus(q.size());
+      Eigen::MatrixXd J;
+      solver.residual(goal, kinematics, q, r, &J);
+      if (so3Log(goal.orientation->transpose() * kinematics.linkPose(goal.link).R).norm() > 3.0) continue;  // log's cut
+      const double epsilon = 1e-6;
+      Eigen::MatrixXd numeric(r.size(), robot->nv());
+      for (int i = 0; i < robot->nv(); ++i) {
+        const Eigen::VectorXd direction = Eigen::VectorXd::Unit(robot->nv(), i);
+        robot->integrate(q, direction, epsilon, q_plus);
+        robot->integrate(q, direction, -epsilon, q_minus);
+        solver.residual(goal, kinematics, q_plus, r_plus, nullptr);
+        solver.residual(goal, kinematics, q_minus, r_minus, nullptr);
+        numeric.col(i) = (r_plus - r_minus) / (2 * epsilon);
+      }
+      INFO(file << " trial " << trial);
+      CHECK(test::relativelyClose(J, numeric, 1e-6));
+    }
+  }
+}

@@ -74,13 +74,16 @@ class IkSolver {
   /// Throws Error if the goal names no link or constrains nothing, or a configuration is not nq finite values.
   void validate(const FrameGoal& goal, const Eigen::VectorXd& start, const Eigen::VectorXd& reference) const;
 
+  /// r(q) = [p − p* (m); s·log(R*ᵀR) (s = rotation_scale, m/rad)] over the constrained parts and, if J is given,
+  /// ∂r/∂v (rows × nv) with ė = J_r⁻¹(e) Rᵀ J_ω v; returns ½‖r‖². kinematics is the robot's scratch pass.
+  double residual(const FrameGoal& goal, Kinematics& kinematics, const Eigen::VectorXd& q, Eigen::VectorXd& r,
+                  Eigen::MatrixXd* J) const;
+
   const IkOptions& options() const { return options_; }  ///< the settings it was made with
 
  private:
   void checkGoal(const FrameGoal& goal) const;
   void checkConfiguration(const Eigen::VectorXd& q, const char* what) const;
-  double residual(const FrameGoal& goal, Kinematics& kinematics, const Eigen::VectorXd& q, Eigen::VectorXd& r,
-                  Eigen::MatrixXd* J) const;
   Eigen::VectorXd step(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, const Eigen::VectorXd& q,
                        double damping) const;
   Eigen::VectorXd randomStart(const Eigen::VectorXd& reference, std::mt19937_64& random) const;
