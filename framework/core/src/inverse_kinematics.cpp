@@ -156,10 +156,15 @@ IkSolution IkSolver::descend(const FrameGoal& goal, const Eigen::VectorXd& start
       damping *= 4.0;
     }
   }
+  return measure(goal, kinematics, q);
+}
+
+IkSolution IkSolver::measure(const FrameGoal& goal, Kinematics& kinematics, const Eigen::VectorXd& q) const {
+  Eigen::VectorXd r;
+  residual(goal, kinematics, q, r, nullptr);
   IkSolution solution;
   solution.q = q;
   solution.starts = 1;
-  residual(goal, kinematics, q, r, nullptr);
   solution.position_error = goal.position ? r.head<3>().norm() : 0.0;
   solution.rotation_error = goal.orientation ? r.tail<3>().norm() / options_.rotation_scale : 0.0;
   solution.reached = solution.position_error <= options_.tolerance && solution.rotation_error <= options_.tolerance;

@@ -86,6 +86,7 @@ class IkSolver {
   void checkConfiguration(const Eigen::VectorXd& q, const char* what) const;
   Eigen::VectorXd step(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, const Eigen::VectorXd& q,
                        double damping) const;
+  IkSolution measure(const FrameGoal& goal, Kinematics& kinematics, const Eigen::VectorXd& q) const;
   Eigen::VectorXd randomStart(const Eigen::VectorXd& reference, std::mt19937_64& random) const;
 
   /// A bounded 1-DoF joint: its coordinate indices and limits less the margin (rad or m).
