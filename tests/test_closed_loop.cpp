@@ -144,12 +144,16 @@ TEST_CASE("the Panda reaches 100 seeded random poses from random starts with IK 
   const auto robot = test::loadRobot("panda/panda.urdf");
   auto registry = std::make_shared<PluginRegistry>();
   registry->loadDefaults();
-  const std::vector<PoseTrial> trials = drawPoseTrials(*robot, test::sampleCount(100, 20));
+  // The sanitizer pass runs 20 of the 100 (the same code ~10x slower): trials 60 to 79, which hold one of the
+  // reactive tree's misses (trial 70), so that pass sees a rescue too.
+  const std::vector<PoseTrial> drawn = drawPoseTrials(*robot, 100);
+  const int first = test::sampleCount(0, 60);
+  const std::vector<PoseTrial> trials(drawn.begin() + first, drawn.begin() + first + test::sampleCount(100, 20));
   const int count = static_cast<int>(trials.size());
   int reached = 0, reached_guided = 0, rescued = 0;
   std::ostringstream misses;
   for (int trial = 0; trial < count; ++trial) {
-    INFO("trial " << trial << ", start " << test::yamlList(trials[trial].start) << ", goal configuration "
+    INFO("trial " << first + trial << ", start " << test::yamlList(trials[trial].start) << ", goal configuration "
                   << test::yamlList(trials[trial].goal_q));
     const PoseOutcome without = runPoseTrial(reactive, registry, *robot, trials[trial], false);
     checkPoseRun(without);
@@ -163,14 +167,14 @@ TEST_CASE("the Panda reaches 100 seeded random poses from random starts with IK 
       // A miss must be the known local minimum: a joint held in its limit band (it stays there with more time).
       CHECK(without.closest_to_limit < 0.2);
       rescued += with.reached();
-      misses << "trial " << trial << ": " << without.position_error << " m, " << without.rotation_error
+      misses << "trial " << first + trial << ": " << without.position_error << " m, " << without.rotation_error
              << " rad, a joint " << without.closest_to_limit << " rad from its limit; with IK guidance "
              << with.position_error << " m, " << with.rotation_error << " rad\n";
     }
   }
   INFO(misses.str());
-  // Without guidance: issue #4's floor of 95 of 100 (measured 96 for this seed; 19 of the first 20 in the sanitizer
-  // pass, which runs only those). The misses end at rest against the elbow's (joint 4's) upper limit, the nearly
+  // Without guidance: issue #4's floor of 95 of 100 (measured 96 for this seed: trials 45, 52, 70 and 85 missed;
+  // 19 of 20 in the sanitizer pass). The misses end at rest against the elbow's (joint 4's) upper limit, the nearly
   // straight arm: a local minimum of a reactive policy, checked above. With guidance (issue #23): every one, and
   // the draws must hold misses of the reactive tree for that to show anything.
   CHECK(reached >= count - count / 20);
