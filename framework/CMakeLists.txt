@@ -76,7 +76,7 @@ target_include_directories(rmpkit_live PUBLIC
 target_link_libraries(rmpkit_live PUBLIC rmpkit_experiments PRIVATE Threads::Threads)
 set_target_properties(rmpkit_live PROPERTIES OUTPUT_NAME rmpkit_live EXPORT_NAME live)
 
-add_executable(rmpkit cli/main.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp
+add_executable(rmpkit cli/main.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp cli/slurm_study.cpp
   cli/plot_command.cpp cli/new_plugin_command.cpp cli/live_command.cpp)
 target_link_libraries(rmpkit PRIVATE rmpkit_live rmpkit_experiments rmpkit_core)
 # RMPKIT_SOURCE_DIR: where `rmpkit plot` finds tools/rmpkit_plot.py when it is not installed next to the binary.

@@ -97,6 +97,15 @@ add_test(NAME "plot: rmpkit plot writes valid PNG figures of runs and studies"
   COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rmpkit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK=${PROJECT_BINARY_DIR}/plot-test -P ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.cmake)
 
+# `rmpkit study --slurm --submit` on a real one-node Slurm started by the test (munge, slurmctld, slurmd; root needed),
+# its merged table against the local one, and a failed array task found by merge and rerun alone. It skips (exit 77,
+# the reason in its output) where Slurm cannot start. In the sanitizer build the jobs run the instrumented rmpkit.
+add_test(NAME "slurm: a study through a real Slurm job array equals the local one, and a failed shard is rerun alone"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:rmpkit> ${PROJECT_SOURCE_DIR}
+          ${PROJECT_BINARY_DIR}/slurm-test)
+set_tests_properties("slurm: a study through a real Slurm job array equals the local one, and a failed shard is rerun alone"
+  PROPERTIES SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "^skipped: " TIMEOUT 300)
+
 # The inspection study's configurations are what tools/inspection_configs.py writes.
 add_test(NAME "configs: configs/inspection is what tools/inspection_configs.py writes"
   COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/inspection_configs.py --check ${PROJECT_SOURCE_DIR}/configs/inspection)

@@ -1,9 +1,12 @@
 // Studies: the study file's errors by message, runs that do not depend on the number of jobs, shards that merge
 // into the whole, study.csv read back as written, and the table's medians and quartiles by hand.
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -242,4 +245,138 @@ TEST_CASE("a study's sweep axes: every variant at every value, pooled pairs, and
           f + ":6:46: error: /study/sweep/3: set entry 0 is not PATH=VALUE\n" +
           f + ":7:7: error: /study/sweep/4: give the axis either 'values' (a list) or 'ordered_pairs' (a number of tasks)\n");
   }
+}
+
+TEST_CASE("a shard with a complete CSV is not run again, and merge names missing or cut-short shards", "[study][cli]") {
+  const auto dir = test::scratchPath("rmpkit_study_resume");
+  std::filesystem::remove_all(dir);
+  const std::string study = test::sourcePath("tests/studies/small_study.yaml");
+  const std::string parts = dir + "/parts";
+  REQUIRE(test::runCli("study " + study + " --jobs 2 --out " + dir + "/whole").exit_code == 0);
+  for (const char* shard : {"1/2", "2/2"}) REQUIRE(test::runCli("study " + study + " --shard " + shard + " --out " + parts).exit_code == 0);
+  const std::string first = parts + "/study-shard-1-of-2.csv", second = parts + "/study-shard-2-of-2.csv";
+  CHECK_FALSE(std::filesystem::exists(first + ".part"));  // written beside and renamed into place
+  const auto written = std::filesystem::last_write_time(first);
+  const std::string text = readText(first);
+
+  // Resume: the complete shard is not run again (nor its CSV written again).
+  const auto again = test::runCli("study " + study + " --shard 1/2 --out " + parts);
+  CHECK(again.exit_code == 0);
+  CHECK(again.out == "shard 1/2: " + first + " is complete already; not run again (delete it to run the shard again)\n");
+  CHECK(std::filesystem::last_write_time(first) == written);
+  CHECK(readText(first) == text);
+  // With other options it is another study: the shard runs again.
+  const auto other = test::runCli("study " + study + " --shard 1/2 --seeds 1 --out " + dir + "/other");
+  REQUIRE(other.exit_code == 0);
+  std::filesystem::copy_file(dir + "/other/study-shard-1-of-2.csv", first, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(dir + "/other/study-shard-1-of-2.columns.json", parts + "/study-shard-1-of-2.columns.json",
+                             std::filesystem::copy_options::overwrite_existing);
+  const auto rerun = test::runCli("study " + study + " --shard 1/2 --out " + parts);
+  CHECK(rerun.exit_code == 0);
+  CHECK_THAT(rerun.err, Catch::StartsWith(first + ": of another study or other options; running the shard again\n"));
+  CHECK(readText(first) == text);
+
+  // A shard missing: merge names it and the command that runs only it, and merges nothing.
+  std::filesystem::rename(second, dir + "/second.csv");
+  const auto missing = test::runCli("merge " + parts);
+  CHECK(missing.exit_code == 2);
+  CHECK(missing.err == parts + ": error: 1 of the 2 shards of " + study + " are missing: 2 (failed, timed out or not "
+                       "run yet; nothing merged)\n  run only those:\n    rmpkit study " + study + " --shard 2/2 --out " +
+                       parts + "\n");
+  CHECK_FALSE(std::filesystem::exists(parts + "/study.csv"));
+  // A shard cut short (a row lost): merge refuses it, and the shard, rerun, sees it is not complete.
+  std::string cut = readText(dir + "/second.csv");
+  cut.erase(cut.rfind('\n', cut.size() - 2) + 1);
+  std::ofstream(second) << cut;
+  const auto short_shard = test::runCli("merge " + parts);
+  CHECK(short_shard.exit_code == 2);
+  const std::string short_message = second + ": error: holds 3 rows where its description (" + parts +
+                                    "/study-shard-2-of-2.columns.json) counts 4; the table was cut short or changed "
+                                    "after rmpkit study wrote it\n";
+  CHECK(short_shard.err == short_message);
+  const auto fixed = test::runCli("study " + study + " --shard 2/2 --out " + parts);
+  CHECK(fixed.exit_code == 0);
+  CHECK_THAT(fixed.err, Catch::StartsWith(short_message + "running the shard again\n"));
+  REQUIRE(test::runCli("merge " + parts).exit_code == 0);
+  CHECK(readText(parts + "/study.csv") == readText(dir + "/whole/study.csv"));
+
+  // Shards of one study split two ways do not merge, nor does one shard given twice.
+  REQUIRE(test::runCli("study " + study + " --shard 1/3 --out " + parts).exit_code == 0);
+  const auto mixed = test::runCli("merge " + parts);
+  CHECK(mixed.exit_code == 2);
+  CHECK(mixed.err == parts + "/study-shard-1-of-3.csv: error: shard 1 of 3 of " + study + ", where " + parts +
+                         "/study-shard-1-of-2.csv is shard 1 of 2 of " + study + "; merge the shards of one study, "
+                         "split one way\n");
+  const auto twice = test::runCli("merge " + first + " " + first);
+  CHECK(twice.exit_code == 2);
+  CHECK(twice.err == first + ": error: shard 1 of 2 of " + study + " is given twice\n");
+  std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+void replaceAll(std::string& text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("rmpkit study --slurm writes the job scripts docs/cluster.md shows, and its options' problems by message",
+          "[study][cli][slurm]") {
+  const auto dir = test::scratchPath("rmpkit_study_slurm");
+  std::filesystem::remove_all(dir);
+  const std::string study = test::sourcePath("configs/inspection/study.yaml");
+  const auto run = test::runCli("study " + study + " --slurm --array-size 20 --partition short --time 30 --cpus 2 "
+                                "--out " + dir + "/out/study");
+  REQUIRE(run.exit_code == 0);
+  // As docs/cluster.md shows them: rmpkit built in /home/me/rmpkit/build, run from /home/me/rmpkit.
+  auto documented = [&](std::string text) {
+    replaceAll(text, std::filesystem::canonical(RMPKIT_CLI).string(), "/home/me/rmpkit/build/bin/rmpkit");
+    replaceAll(text, dir, "/home/me/rmpkit");
+    replaceAll(text, test::sourcePath(""), "/home/me/rmpkit/");
+    return text;
+  };
+  const std::string docs = readText(test::sourcePath("docs/cluster.md"));
+  CHECK_THAT(docs, Catch::Contains("```\n" + documented(run.out) + "```\n"));
+  CHECK_THAT(docs, Catch::Contains("```bash\n" + documented(readText(dir + "/out/study/slurm/shards.sbatch")) + "```\n"));
+  CHECK_THAT(docs, Catch::Contains("```bash\n" + documented(readText(dir + "/out/study/slurm/merge.sbatch")) + "```\n"));
+  CHECK((std::filesystem::status(dir + "/out/study/slurm/shards.sbatch").permissions() & std::filesystem::perms::owner_exec) !=
+        std::filesystem::perms::none);
+
+  // Bad options exit 2 with what was found and what was expected.
+  const std::string small = test::sourcePath("tests/studies/small_study.yaml") + " --out " + dir + "/bad";
+  const std::vector<std::pair<std::string, std::string>> problems{
+      {"--partition short", "--partition applies only with --slurm"},
+      {"--submit", "--submit applies only with --slurm"},
+      {"--slurm --shard 1/2", "--slurm runs every shard as an array task; it takes no --shard"},
+      {"--slurm --jobs 2", "--slurm: each array task runs --cpus runs at a time; it takes no --jobs"},
+      {"--slurm --array-size 0", "--array-size expects a whole number >= 1; got '0'"},
+      {"--slurm --array-size 5", "--array-size 5 is more than the study's 4 runs; give at most 4"},
+      {"--slurm --cpus two", "--cpus expects a whole number >= 1; got 'two'"},
+      {"--slurm --time 1:00:00:00", "--time expects a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or "
+                                    "D-HH:MM:SS); got '1:00:00:00'"},
+      {"--slurm --time 2h", "--time expects a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or "
+                            "D-HH:MM:SS); got '2h'"},
+      {"--slurm --partition 'a b'", "--partition expects Slurm partition names (letters, digits, '_', '-', '.', ',' "
+                                    "between several); got 'a b'"},
+  };
+  for (const auto& [options, message] : problems) {
+    const auto bad = test::runCli("study " + small + " " + options);
+    CHECK(bad.exit_code == 2);
+    CHECK_THAT(bad.err, Catch::StartsWith("rmpkit study: error: " + message + "\nusage: rmpkit study FILE"));
+  }
+  for (const char* time : {"30", "10:00", "1:30:00", "2-0", "2-12:00", "2-12:00:00"})
+    CHECK(test::runCli("study " + small + " --slurm --time " + time).exit_code == 0);
+  CHECK_FALSE(std::filesystem::exists(dir + "/bad/study.csv"));  // --slurm writes the scripts, runs nothing
+
+  // --submit without Slurm's sbatch: the failure and what to install.
+  const std::string path = std::getenv("PATH");
+  setenv("PATH", (dir + "/empty").c_str(), 1);
+  const auto submit = test::runCli("study " + small + " --slurm --submit");
+  setenv("PATH", path.c_str(), 1);
+  CHECK(submit.exit_code == 2);
+  CHECK_THAT(submit.err, Catch::EndsWith("rmpkit study: error: 'sbatch --parsable " + dir + "/bad/slurm/shards.sbatch' "
+                                         "failed (exit 127); is Slurm's sbatch on PATH (Debian: slurm-client)?\n"));
+  std::filesystem::remove_all(dir);
 }

@@ -30,6 +30,9 @@ if [[ $tests -eq 1 ]]; then
   packages+=(clang libclang-rt-14-dev)
   # The Python module's tests (python/tests, run by ctest with Debian's /usr/bin/python3).
   packages+=(python3-pytest)
+  # rmpkit study --slurm's test (tests/slurm_test.sh): a one-node Slurm cluster started on this machine, its daemons,
+  # the client commands (sbatch, squeue) and munge, Slurm's authentication.
+  packages+=(slurmctld slurmd slurm-client munge)
 fi
 
 missing=()

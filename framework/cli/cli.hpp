@@ -34,6 +34,31 @@ int runStudyCommand(const std::vector<std::string>& args);
 /// `rmpkit merge SHARDS...`: the shards' study tables as one study.csv and study.md.
 int runMergeCommand(const std::vector<std::string>& args);
 
+/// What `rmpkit study FILE --slurm` was asked for: the study, its shards and each array task's resources.
+struct SlurmStudyRequest {
+  std::string rmpkit;     ///< this binary, absolute: the jobs run it
+  std::string study;      ///< the study file, absolute
+  std::string out_dir;    ///< absolute; the scripts go to out_dir/slurm/
+  std::string options;    ///< further `rmpkit study` options for every shard (e.g. "--seeds 2"), shell-quoted
+  int array_size = 1;     ///< array tasks, one shard each
+  int cpus = 1;           ///< CPUs per task; the shard runs that many runs at a time (--jobs)
+  std::string partition;  ///< empty: the cluster's default
+  std::string time;       ///< time limit per job in Slurm's format; empty: the partition's default
+  bool submit = false;    ///< submit with sbatch rather than only print the command
+};
+/// The files --slurm writes and the shell command that submits them.
+struct SlurmScripts {
+  std::string shards;  ///< the array's job script
+  std::string merge;   ///< the merge job's script
+  std::string submit;  ///< the command that submits both, the merge after the array (afterok)
+};
+/// Writes out_dir/slurm/shards.sbatch and merge.sbatch; throws Error if it cannot.
+SlurmScripts writeSlurmScripts(const SlurmStudyRequest& request);
+/// Writes the scripts and prints the command that submits them, or with request.submit submits them with sbatch.
+int runSlurmStudy(const SlurmStudyRequest& request);
+/// text as one word of a POSIX shell command: as it is if it has no special characters, else in single quotes.
+std::string shellQuoted(const std::string& text);
+
 /// `rmpkit plot DIR`: PNG figures of a run or a study, drawn by rmpkit_plot.py with python3 and matplotlib.
 int runPlotCommand(const std::vector<std::string>& args);
 /// `rmpkit new-plugin NAME [--kind leaf|map|adapter|input] [--dir DIR]`: a plugin folder of that kind that builds

@@ -15,6 +15,8 @@ namespace {
 
 constexpr const char* kStudyUsage =
     "usage: rmpkit study FILE [--out DIR] [--jobs N] [--shard I/N] [--seeds N]\n"
+    "       rmpkit study FILE --slurm [--array-size N] [--partition P] [--time T] [--cpus C] [--submit] [--out DIR] "
+    "[--seeds N]\n"
     "       rmpkit merge CSV_OR_DIR... [--out DIR]";
 
 int parseCount(const std::string& option, const std::string& text, int lowest) {
@@ -28,6 +30,93 @@ int parseCount(const std::string& option, const std::string& text, int lowest) {
   if (used != text.size() || value < lowest)
     throw UsageError(option + " expects a whole number >= " + std::to_string(lowest) + "; got '" + text + "'\n" + kStudyUsage);
   return value;
+}
+
+/// Slurm's time limits: minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS (each part digits).
+bool isSlurmTime(const std::string& text) {
+  std::string rest = text;
+  const std::size_t dash = rest.find('-');
+  if (dash != std::string::npos) {
+    const std::string days = rest.substr(0, dash);
+    if (days.empty() || days.find_first_not_of("0123456789") != std::string::npos) return false;
+    rest = rest.substr(dash + 1);
+  }
+  std::size_t parts = 0;
+  for (std::size_t start = 0;;) {
+    const std::size_t colon = rest.find(':', start);
+    const std::string part = rest.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos) return false;
+    ++parts;
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  return parts <= 3;
+}
+
+/// study-shard-I-of-N.csv, or study.csv for the whole study.
+std::string shardCsvName(int index, int count) {
+  return count == 1 ? "study.csv" : "study-shard-" + std::to_string(index) + "-of-" + std::to_string(count) + ".csv";
+}
+
+/// True if out_dir holds this shard's CSV, whole, of this study with these options: then it is not run again.
+bool shardComplete(const std::string& csv, const StudySpec& spec, const StudyOptions& options,
+                   const std::string& rerun_options) {
+  if (!std::filesystem::exists(csv)) return false;
+  StudyTable done;
+  try {
+    done = readStudyCsv(csv);
+  } catch (const Error& problem) {
+    std::cerr << problem.what() << "\nrunning the shard again\n";
+    return false;
+  }
+  const long long study_runs = studyRunCount(spec);
+  const bool same = done.shard.study == std::filesystem::absolute(spec.file).lexically_normal().string() &&
+                    done.shard.options == rerun_options && done.shard.index == options.shard_index &&
+                    done.shard.count == options.shard_count && done.shard.study_runs == study_runs &&
+                    done.shard.runs == shardRunCount(study_runs, options.shard_index, options.shard_count);
+  if (!same) std::cerr << csv << ": of another study or other options; running the shard again\n";
+  return same;
+}
+
+/// Every shard of one study once, and every one of its shards there; else Error naming the missing shards and the
+/// commands that run only those (rather than a smaller table that looks whole).
+void checkShards(const std::vector<StudyTable>& parts, const std::vector<std::string>& files, const std::string& out) {
+  const StudyShard& first = parts.front().shard;
+  auto describe = [](const StudyShard& shard) {
+    return "shard " + std::to_string(shard.index) + " of " + std::to_string(shard.count) + " of " + shard.study +
+           (shard.options.empty() ? "" : " " + shard.options);
+  };
+  std::vector<bool> present(static_cast<std::size_t>(first.count) + 1, false);
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const StudyShard& shard = parts[p].shard;
+    if (shard.study != first.study || shard.options != first.options || shard.count != first.count ||
+        shard.study_runs != first.study_runs)
+      throw Error(files[p] + ": error: " + describe(shard) + ", where " + files.front() + " is " + describe(first) +
+                  "; merge the shards of one study, split one way");
+    if (present[static_cast<std::size_t>(shard.index)])
+      throw Error(files[p] + ": error: " + describe(shard) + " is given twice");
+    present[static_cast<std::size_t>(shard.index)] = true;
+  }
+  std::vector<int> missing;
+  for (int index = 1; index <= first.count; ++index)
+    if (!present[static_cast<std::size_t>(index)]) missing.push_back(index);
+  if (missing.empty()) return;
+  std::string list, array;
+  for (int index : missing) {
+    list += (list.empty() ? "" : ", ") + std::to_string(index);
+    array += (array.empty() ? "" : ",") + std::to_string(index);
+  }
+  std::string message = out + ": error: " + std::to_string(missing.size()) + " of the " + std::to_string(first.count) +
+                        " shards of " + first.study + " are missing: " + list + " (failed, timed out or not run yet; "
+                        "nothing merged)\n  run only those:";
+  for (int index : missing)
+    message += "\n    rmpkit study " + shellQuoted(first.study) + (first.options.empty() ? "" : " " + first.options) +
+               " --shard " + std::to_string(index) + "/" + std::to_string(first.count) + " --out " + shellQuoted(out);
+  if (std::filesystem::is_regular_file(out + "/slurm/shards.sbatch"))
+    message += "\n  or on Slurm, the merge after them:\n    array=$(sbatch --parsable --array=" + array + " " +
+               shellQuoted(out + "/slurm/shards.sbatch") + ") && sbatch --dependency=afterok:${array%%;*} " +
+               shellQuoted(out + "/slurm/merge.sbatch");
+  throw Error(message);
 }
 
 void writeOutputs(const std::string& dir, const std::string& csv_name, const StudyTable& rows) {
@@ -48,6 +137,9 @@ int runStudyCommand(const std::vector<std::string>& args) {
   StudyOptions options;
   options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int seeds = 0;
+  bool slurm = false, shard_given = false, jobs_given = false;
+  SlurmStudyRequest request;
+  std::vector<std::string> slurm_only;  // the options given that need --slurm
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     auto value = [&]() -> std::string {
@@ -58,6 +150,32 @@ int runStudyCommand(const std::vector<std::string>& args) {
       out_dir = value();
     } else if (arg == "--jobs") {
       options.jobs = parseCount("--jobs", value(), 1);
+      jobs_given = true;
+    } else if (arg == "--slurm") {
+      slurm = true;
+    } else if (arg == "--array-size") {
+      request.array_size = parseCount("--array-size", value(), 1);
+      slurm_only.push_back(arg);
+    } else if (arg == "--cpus") {
+      request.cpus = parseCount("--cpus", value(), 1);
+      slurm_only.push_back(arg);
+    } else if (arg == "--partition") {
+      request.partition = value();
+      if (request.partition.empty() ||
+          request.partition.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.,") !=
+              std::string::npos)
+        throw UsageError("--partition expects Slurm partition names (letters, digits, '_', '-', '.', ',' between "
+                         "several); got '" + request.partition + "'\n" + kStudyUsage);
+      slurm_only.push_back(arg);
+    } else if (arg == "--time") {
+      request.time = value();
+      if (!isSlurmTime(request.time))
+        throw UsageError("--time expects a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS); "
+                         "got '" + request.time + "'\n" + kStudyUsage);
+      slurm_only.push_back(arg);
+    } else if (arg == "--submit") {
+      request.submit = true;
+      slurm_only.push_back(arg);
     } else if (arg == "--seeds") {
       seeds = parseCount("--seeds", value(), 1);
     } else if (arg == "--shard") {
@@ -68,6 +186,7 @@ int runStudyCommand(const std::vector<std::string>& args) {
       options.shard_count = parseCount("--shard", text.substr(slash + 1), 1);
       if (options.shard_index > options.shard_count)
         throw UsageError("--shard I/N needs I <= N; got '" + text + "'\n" + kStudyUsage);
+      shard_given = true;
     } else if (!arg.empty() && arg[0] == '-') {
       throw UsageError("unknown option '" + arg + "'\n" + kStudyUsage);
     } else if (file.empty()) {
@@ -77,6 +196,13 @@ int runStudyCommand(const std::vector<std::string>& args) {
     }
   }
   if (file.empty()) throw UsageError("missing the study file\n" + std::string(kStudyUsage));
+  if (!slurm && !slurm_only.empty())
+    throw UsageError(slurm_only.front() + " applies only with --slurm\n" + kStudyUsage);
+  if (slurm && shard_given)
+    throw UsageError("--slurm runs every shard as an array task; it takes no --shard\n" + std::string(kStudyUsage));
+  if (slurm && jobs_given)
+    throw UsageError("--slurm: each array task runs --cpus runs at a time; it takes no --jobs\n" +
+                     std::string(kStudyUsage));
   StudySpec spec;
   try {
     spec = loadStudy(file);
@@ -90,6 +216,24 @@ int runStudyCommand(const std::vector<std::string>& args) {
     for (int s = 1; s <= seeds; ++s) spec.seeds.push_back(static_cast<unsigned long long>(s));
   }
   if (out_dir.empty()) out_dir = "out/" + std::filesystem::path(file).stem().string();
+  const std::string rerun_options = seeds > 0 ? "--seeds " + std::to_string(seeds) : "";
+  if (slurm) {
+    const long long runs = studyRunCount(spec);
+    if (request.array_size > runs)
+      throw UsageError("--array-size " + std::to_string(request.array_size) + " is more than the study's " +
+                       std::to_string(runs) + " runs; give at most " + std::to_string(runs) + "\n" + kStudyUsage);
+    request.rmpkit = std::filesystem::canonical("/proc/self/exe").string();
+    request.study = std::filesystem::absolute(file).lexically_normal().string();
+    request.out_dir = std::filesystem::absolute(out_dir).lexically_normal().string();
+    request.options = rerun_options;
+    return runSlurmStudy(request);
+  }
+  const std::string csv = shardCsvName(options.shard_index, options.shard_count);
+  if (options.shard_count > 1 && shardComplete(out_dir + "/" + csv, spec, options, rerun_options)) {
+    std::cout << "shard " << options.shard_index << "/" << options.shard_count << ": " << out_dir << "/" << csv
+              << " is complete already; not run again (delete it to run the shard again)\n";
+    return kExitOk;
+  }
   options.out_dir = out_dir;
   options.progress = [](const std::string& line) { std::cerr << line << "\n"; };
   StudyTable rows;
@@ -100,9 +244,7 @@ int runStudyCommand(const std::vector<std::string>& args) {
     std::cerr << error.diagnostics().size() << (error.diagnostics().size() == 1 ? " error" : " errors") << "\n";
     return kExitBadInput;
   }
-  const std::string csv = options.shard_count == 1 ? "study.csv"
-                                                   : "study-shard-" + std::to_string(options.shard_index) + "-of-" +
-                                                         std::to_string(options.shard_count) + ".csv";
+  rows.shard.options = rerun_options;
   writeOutputs(out_dir, csv, rows);
   return kExitOk;
 }
@@ -137,8 +279,14 @@ int runMergeCommand(const std::vector<std::string>& args) {
     }
   }
   StudyTable rows;
-  for (const auto& f : files) {
-    StudyTable part = readStudyCsv(f);
+  std::vector<StudyTable> parts;
+  for (const auto& f : files) parts.push_back(readStudyCsv(f));
+  const std::string shard_dir =
+      std::filesystem::is_directory(inputs[0]) ? inputs[0] : std::filesystem::path(files.front()).parent_path().string();
+  checkShards(parts, files, shard_dir.empty() ? "." : shard_dir);
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const std::string& f = files[p];
+    StudyTable& part = parts[p];
     if (rows.columns.empty()) {
       rows.item = part.item;
       rows.columns = part.columns;
@@ -149,6 +297,9 @@ int runMergeCommand(const std::vector<std::string>& args) {
     }
     rows.rows.insert(rows.rows.end(), part.rows.begin(), part.rows.end());
   }
+  rows.shard = parts.front().shard;
+  rows.shard.index = rows.shard.count = 1;
+  rows.shard.runs = rows.shard.study_runs;
   // Shards interleave the runs: back to run order (the single-machine order), items in their own order.
   std::stable_sort(rows.rows.begin(), rows.rows.end(), [](const StudyRow& a, const StudyRow& b) { return a.run < b.run; });
   if (out_dir.empty()) out_dir = std::filesystem::is_directory(inputs[0]) ? inputs[0] : std::filesystem::path(inputs[0]).parent_path().string();

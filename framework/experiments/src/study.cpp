@@ -251,6 +251,16 @@ StudySpec loadStudy(const std::string& file) {
   return spec;
 }
 
+long long studyRunCount(const StudySpec& spec) {
+  long long runs = static_cast<long long>(spec.variants.size() * spec.seeds.size());
+  for (const auto& axis : spec.axes) runs *= static_cast<long long>(axis.values.size());
+  return runs;
+}
+
+long long shardRunCount(long long study_runs, int index, int count) {
+  return index > study_runs ? 0 : (study_runs - index) / count + 1;
+}
+
 namespace {
 
 /// One run of a study: a variant at one value of each axis and one seed, and the rows it gave.
@@ -333,8 +343,13 @@ std::vector<StudyJob> enumerateJobs(const StudySpec& spec, const StudyOptions& o
 }
 
 /// The jobs' rows in run order; throws the first job's error, or Error if two runs' columns differ.
-StudyTable gather(const std::vector<StudyJob>& jobs, const StudySpec& spec) {
+StudyTable gather(const std::vector<StudyJob>& jobs, const StudySpec& spec, const StudyOptions& options) {
   StudyTable table;
+  table.shard.study = std::filesystem::absolute(spec.file).lexically_normal().string();
+  table.shard.index = options.shard_index;
+  table.shard.count = options.shard_count;
+  table.shard.runs = static_cast<long long>(jobs.size());
+  table.shard.study_runs = studyRunCount(spec);
   for (const auto& axis : spec.axes) {
     table.axes.push_back(axis.name);
     if (axis.pooled) table.pooled.push_back(axis.name);
@@ -417,7 +432,7 @@ StudyTable runStudy(const StudySpec& spec, const StudyOptions& options) {
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& thread : pool) thread.join();
-  return gather(jobs, spec);
+  return gather(jobs, spec, options);
 }
 
 }  // namespace rmpkit

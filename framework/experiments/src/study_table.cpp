@@ -66,6 +66,20 @@ double cellValue(const ResultColumn& column, const std::string& cell) {
   return value;
 }
 
+/// Writes text to path.part and renames it to path: a reader never sees a partly written file under its name.
+void writeWhole(const std::string& path, const std::string& text, const std::string& what) {
+  const std::string part = path + ".part";
+  {
+    std::ofstream file(part, std::ios::binary);
+    file << text;
+    file.flush();
+    if (!file) throw Error(path + ": error: cannot write " + what);
+  }
+  std::error_code error;
+  std::filesystem::rename(part, path, error);
+  if (error) throw Error(path + ": error: cannot write " + what + " (renaming " + part + ": " + error.message() + ")");
+}
+
 void writeColumns(const std::string& path, const StudyTable& table) {
   JsonWriter json;
   json.beginObject();
@@ -82,14 +96,21 @@ void writeColumns(const std::string& path, const StudyTable& table) {
     json.endObject();
   }
   json.endArray();
+  json.key("shard").beginObject();
+  json.key("study").value(table.shard.study);
+  json.key("options").value(table.shard.options);
+  json.key("index").value(table.shard.index);
+  json.key("count").value(table.shard.count);
+  json.key("runs").value(table.shard.runs);
+  json.key("study_runs").value(table.shard.study_runs);
+  json.key("rows").value(static_cast<long long>(table.rows.size()));
   json.endObject();
-  std::ofstream file(path);
-  file << json.text() << "\n";
-  if (!file) throw Error(path + ": error: cannot write the study's column descriptions");
+  json.endObject();
+  writeWhole(path, json.text() + "\n", "the study's column descriptions");
 }
 
-/// The column descriptions written beside a study CSV.
-void readColumns(const std::string& path, StudyTable& table) {
+/// The column descriptions written beside a study CSV, and the number of rows the CSV holds.
+void readColumns(const std::string& path, StudyTable& table, long long& rows) {
   if (!std::filesystem::is_regular_file(path))
     throw Error(path + ": error: cannot read the study's column descriptions: the file does not exist (written "
                 "beside every study CSV by rmpkit study)");
@@ -109,9 +130,19 @@ void readColumns(const std::string& path, StudyTable& table) {
       column.missing = entry["missing"].as<std::string>();
       table.columns.push_back(column);
     }
+    const YAML::Node shard = root["shard"];
+    if (!shard.IsMap()) throw std::invalid_argument("no shard");
+    table.shard.study = shard["study"].as<std::string>();
+    table.shard.options = shard["options"].as<std::string>();
+    table.shard.index = shard["index"].as<int>();
+    table.shard.count = shard["count"].as<int>();
+    table.shard.runs = shard["runs"].as<long long>();
+    table.shard.study_runs = shard["study_runs"].as<long long>();
+    rows = shard["rows"].as<long long>();
   } catch (const std::exception& problem) {
     throw Error(path + ": error: malformed column descriptions (" + problem.what() +
-                "); expected {axes, pooled, item, columns: [{name, kind: key|flag|figure, heading, missing}]}");
+                "); expected {axes, pooled, item, columns: [{name, kind: key|flag|figure, heading, missing}], shard: "
+                "{study, options, index, count, runs, study_runs, rows}}");
   }
 }
 
@@ -209,8 +240,9 @@ std::string summaryLine(const StudyTable& table, const std::vector<const StudyRo
 }  // namespace
 
 void writeStudyCsv(const std::string& path, const StudyTable& table) {
-  std::ofstream file(path);
-  if (!file) throw Error(path + ": error: cannot write the study table");
+  // The description first: a CSV under its own name then always has the description of its rows beside it.
+  writeColumns(columnsPath(path), table);
+  std::ostringstream file;
   file << header(table) << "\n";
   for (const StudyRow& row : table.rows) {
     file << row.run << "," << row.method << "," << row.robot;
@@ -219,15 +251,15 @@ void writeStudyCsv(const std::string& path, const StudyTable& table) {
     for (std::size_t c = 0; c < table.columns.size(); ++c) file << "," << cellText(table.columns[c], row.values[c]);
     file << "\n";
   }
-  if (!file) throw Error(path + ": error: cannot write the study table");
-  writeColumns(columnsPath(path), table);
+  writeWhole(path, file.str(), "the study table");
 }
 
 StudyTable readStudyCsv(const std::string& path) {
   std::ifstream file(path);
   if (!file) throw Error(path + ": error: cannot read the study table: the file does not exist");
   StudyTable table;
-  readColumns(columnsPath(path), table);
+  long long described_rows = 0;
+  readColumns(columnsPath(path), table, described_rows);
   std::string line;
   std::getline(file, line);
   if (line != header(table))
@@ -243,6 +275,10 @@ StudyTable readStudyCsv(const std::string& path) {
                   header(table));
     }
   }
+  if (static_cast<long long>(table.rows.size()) != described_rows)
+    throw Error(path + ": error: holds " + std::to_string(table.rows.size()) + " rows where its description (" +
+                columnsPath(path) + ") counts " + std::to_string(described_rows) + "; the table was cut short or "
+                "changed after rmpkit study wrote it");
   return table;
 }
 

@@ -43,6 +43,8 @@ struct StudySpec {
 
 /// Reads and checks a study file; throws ConfigError with every problem (file:line:col).
 StudySpec loadStudy(const std::string& file);
+/// The number of runs of the whole study: variants × the values of every axis × seeds.
+long long studyRunCount(const StudySpec& spec);
 
 /// One row of study.csv: one item (a transition) of one run.
 struct StudyRow {
@@ -53,6 +55,19 @@ struct StudyRow {
   std::vector<double> values;  ///< one per column of the study's result table, NaN where a value does not exist
 };
 
+/// Which part of a study a table holds, so that a merge tells a complete shard from a missing or cut-short one and
+/// can name the command that reruns it.
+struct StudyShard {
+  std::string study;         ///< the study file as an absolute path (empty: unknown)
+  std::string options;       ///< the options the study ran with that change its runs (e.g. "--seeds 2"), for reruns
+  int index = 1, count = 1;  ///< this shard (from 1) of count; 1 of 1: the whole study
+  long long runs = 0;        ///< the runs this shard holds
+  long long study_runs = 0;  ///< the runs of the whole study
+};
+
+/// The number of runs shard `index` (from 1) of `count` holds when the whole study has `study_runs` (every count-th).
+long long shardRunCount(long long study_runs, int index, int count);
+
 /// A study's results: its axes, the columns of its runs' result tables (RunReporting::resultTable) and every row.
 struct StudyTable {
   std::vector<std::string> axes;      ///< the sweep axes' names (study.csv columns after robot)
@@ -60,6 +75,7 @@ struct StudyTable {
   std::string item;                   ///< what a row is, e.g. "transition"
   std::vector<ResultColumn> columns;  ///< the same for every run
   std::vector<StudyRow> rows;         ///< in run order, then item order
+  StudyShard shard;                   ///< the part of the study the rows come from
 };
 
 /// How to run a study: parallel jobs, the shard (index from 1 of count), where runs write their outputs.
@@ -76,11 +92,12 @@ struct StudyOptions {
 StudyTable runStudy(const StudySpec& spec, const StudyOptions& options);
 
 /// Writes the table as CSV (run, method, robot, the axes, seed, then its columns; empty cells where a value does not
-/// exist) and its description beside it (<path without .csv>.columns.json: axes, pooled axes, item, columns).
-/// Throws Error if it cannot.
+/// exist) and its description beside it (<path without .csv>.columns.json: axes, pooled axes, item, columns, and the
+/// shard with its run and row counts). Each is written to a temporary file and renamed into place, the CSV last, so a
+/// CSV under its own name is always whole. Throws Error if it cannot.
 void writeStudyCsv(const std::string& path, const StudyTable& table);
 /// Reads a CSV written by writeStudyCsv, with its column descriptions (for merging shards). Throws Error naming the
-/// file and line.
+/// file and line, also when it holds other than the rows its description counts.
 StudyTable readStudyCsv(const std::string& path);
 /// Per method, robot, value of every axis that is not pooled, and item (pooled axes pool their items): runs, the count
 /// of every flag column (how many converged) and median [25th, 75th percentile] of every figure column, as markdown.
