@@ -130,6 +130,7 @@ merge_job=$(sed -n 's/.* and the merge as job \([0-9]*\) .*/\1/p' "$work/submit2
 wait_for_job "$array_job"
 wait_for_job "$merge_job"  # kill_invalid_depend: cancelled, since task 2 failed
 [[ ! -e $work/failing/study.csv ]] || fail "a study.csv was merged although shard 2 failed"
+[[ ! -e $work/failing/study-shard-2-of-3.csv.part ]] || fail "the failed task left its partial CSV behind"
 "$rmpkit" merge "$work/failing" >"$work/merge2.out" 2>"$work/merge2.err"
 code=$?
 [[ $code -eq 2 ]] || fail "rmpkit merge of a study with a failed shard exited $code, expected 2"

@@ -40,7 +40,7 @@ struct SlurmStudyRequest {
   std::string study;      ///< the study file, absolute
   std::string out_dir;    ///< absolute; the scripts go to out_dir/slurm/
   std::string options;    ///< further `rmpkit study` options for every shard (e.g. "--seeds 2"), shell-quoted
-  int array_size = 1;     ///< array tasks, one shard each
+  int array_size = 0;     ///< array tasks, one shard each; 0: one per run, at most 100
   int cpus = 1;           ///< CPUs per task; the shard runs that many runs at a time (--jobs)
   std::string partition;  ///< empty: the cluster's default
   std::string time;       ///< time limit per job in Slurm's format; empty: the partition's default

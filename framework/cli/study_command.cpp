@@ -53,9 +53,12 @@ bool isSlurmTime(const std::string& text) {
   return parts <= 3;
 }
 
-/// study-shard-I-of-N.csv, or study.csv for the whole study.
-std::string shardCsvName(int index, int count) {
-  return count == 1 ? "study.csv" : "study-shard-" + std::to_string(index) + "-of-" + std::to_string(count) + ".csv";
+/// Array tasks of --slurm without --array-size: one per run, at most this many (each task loads the plugins once).
+constexpr int kDefaultArraySize = 100;
+
+/// study-shard-I-of-N.csv for a shard (also 1/1: the one task of a Slurm array of one), study.csv for the study.
+std::string shardCsvName(int index, int count, bool shard) {
+  return !shard ? "study.csv" : "study-shard-" + std::to_string(index) + "-of-" + std::to_string(count) + ".csv";
 }
 
 /// True if out_dir holds this shard's CSV, whole, of this study with these options: then it is not run again.
@@ -119,15 +122,18 @@ void checkShards(const std::vector<StudyTable>& parts, const std::vector<std::st
   throw Error(message);
 }
 
+/// The CSV and its markdown table beside it (study.md, or a shard's study-shard-I-of-N.md: shards running at once
+/// never write the same file, and study.md is only ever the whole study's).
 void writeOutputs(const std::string& dir, const std::string& csv_name, const StudyTable& rows) {
   std::filesystem::create_directories(dir);
   writeStudyCsv(dir + "/" + csv_name, rows);
   const std::string table = studyTable(rows);
-  std::ofstream markdown(dir + "/study.md");
+  const std::string md_name = std::filesystem::path(csv_name).stem().string() + ".md";
+  std::ofstream markdown(dir + "/" + md_name);
   markdown << "Median [25th, 75th percentile] per method, robot and transition; times in s from the operator's "
               "turn to the task.\n\n" << table;
-  if (!markdown) throw Error(dir + "/study.md: error: cannot write the study table");
-  std::cout << table << "wrote " << dir << "/" << csv_name << " and " << dir << "/study.md\n";
+  if (!markdown) throw Error(dir + "/" + md_name + ": error: cannot write the study table");
+  std::cout << table << "wrote " << dir << "/" << csv_name << " and " << dir << "/" << md_name << "\n";
 }
 
 }  // namespace
@@ -219,6 +225,7 @@ int runStudyCommand(const std::vector<std::string>& args) {
   const std::string rerun_options = seeds > 0 ? "--seeds " + std::to_string(seeds) : "";
   if (slurm) {
     const long long runs = studyRunCount(spec);
+    if (request.array_size == 0) request.array_size = static_cast<int>(std::min<long long>(runs, kDefaultArraySize));
     if (request.array_size > runs)
       throw UsageError("--array-size " + std::to_string(request.array_size) + " is more than the study's " +
                        std::to_string(runs) + " runs; give at most " + std::to_string(runs) + "\n" + kStudyUsage);
@@ -228,8 +235,8 @@ int runStudyCommand(const std::vector<std::string>& args) {
     request.options = rerun_options;
     return runSlurmStudy(request);
   }
-  const std::string csv = shardCsvName(options.shard_index, options.shard_count);
-  if (options.shard_count > 1 && shardComplete(out_dir + "/" + csv, spec, options, rerun_options)) {
+  const std::string csv = shardCsvName(options.shard_index, options.shard_count, shard_given);
+  if (shard_given && shardComplete(out_dir + "/" + csv, spec, options, rerun_options)) {
     std::cout << "shard " << options.shard_index << "/" << options.shard_count << ": " << out_dir << "/" << csv
               << " is complete already; not run again (delete it to run the shard again)\n";
     return kExitOk;
@@ -269,7 +276,8 @@ int runMergeCommand(const std::vector<std::string>& args) {
       std::vector<std::string> found;
       for (const auto& entry : std::filesystem::directory_iterator(input)) {
         const std::string name = entry.path().filename().string();
-        if (name.rfind("study-shard-", 0) == 0 && entry.path().extension() == ".csv") found.push_back(entry.path().string());
+        if (name.rfind("study-shard-", 0) == 0 && entry.path().extension() == ".csv" && entry.is_regular_file())
+          found.push_back(entry.path().string());
       }
       if (found.empty()) throw UsageError("'" + input + "' holds no study-shard-*.csv\n" + kStudyUsage);
       std::sort(found.begin(), found.end());

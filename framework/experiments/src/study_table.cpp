@@ -77,7 +77,11 @@ void writeWhole(const std::string& path, const std::string& text, const std::str
   }
   std::error_code error;
   std::filesystem::rename(part, path, error);
-  if (error) throw Error(path + ": error: cannot write " + what + " (renaming " + part + ": " + error.message() + ")");
+  if (error) {
+    std::error_code ignored;
+    std::filesystem::remove(part, ignored);
+    throw Error(path + ": error: cannot write " + what + " (renaming " + part + ": " + error.message() + ")");
+  }
 }
 
 void writeColumns(const std::string& path, const StudyTable& table) {
