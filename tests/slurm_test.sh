@@ -9,6 +9,7 @@
 # Exits 77 (ctest: skipped) with the reason where Slurm cannot start: not root, or a package missing.
 #   tests/slurm_test.sh RMPKIT SOURCE_DIR WORK_DIR
 set -uo pipefail
+export PATH=$PATH:/usr/sbin:/sbin  # the daemons, where a non-login root shell may not look
 rmpkit=$1 source_dir=$2 work=$3
 study=$source_dir/tests/studies/small_study.yaml
 

@@ -1,5 +1,7 @@
 // Studies: the study file's errors by message, runs that do not depend on the number of jobs, shards that merge
-// into the whole, study.csv read back as written, and the table's medians and quartiles by hand.
+// into the whole, study.csv read back as written, and the table's medians and quartiles by hand; shards resumed when
+// complete, missing or cut-short shards named by merge, and the job scripts of --slurm (tests/slurm_test.sh submits
+// them to a real Slurm).
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -58,6 +60,11 @@ std::size_t column(const StudyTable& table, const std::string& name) {
 }
 
 const double kNone = std::numeric_limits<double>::quiet_NaN();
+
+void replaceAll(std::string& text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+}
 
 std::string readText(const std::string& path) {
   std::ifstream file(path);
@@ -300,6 +307,18 @@ TEST_CASE("a shard with a complete CSV is not run again, and merge names missing
   REQUIRE(test::runCli("merge " + parts).exit_code == 0);
   CHECK(readText(parts + "/study.csv") == readText(dir + "/whole/study.csv"));
 
+  // A description whose shard cannot be (index beyond the count) is refused with what it says.
+  const std::string described = parts + "/study-shard-2-of-2.columns.json";
+  const std::string description = readText(described);
+  std::string bad_description = description;
+  replaceAll(bad_description, "\"index\": 2", "\"index\": 3");
+  std::ofstream(described) << bad_description;
+  const auto bad_shard = test::runCli("merge " + parts);
+  CHECK(bad_shard.exit_code == 2);
+  CHECK_THAT(bad_shard.err, Catch::StartsWith(described + ": error: malformed column descriptions (shard 3 of 2 with 2 "
+                                              "of 4 runs is not a shard); expected {axes, pooled, item, columns: "));
+  std::ofstream(described) << description;
+
   // Shards of one study split two ways do not merge, nor does one shard given twice.
   REQUIRE(test::runCli("study " + study + " --shard 1/3 --out " + parts).exit_code == 0);
   const auto mixed = test::runCli("merge " + parts);
@@ -312,15 +331,6 @@ TEST_CASE("a shard with a complete CSV is not run again, and merge names missing
   CHECK(twice.err == first + ": error: shard 1 of 2 of " + study + " is given twice\n");
   std::filesystem::remove_all(dir);
 }
-
-namespace {
-
-void replaceAll(std::string& text, const std::string& from, const std::string& to) {
-  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
-    text.replace(at, from.size(), to);
-}
-
-}  // namespace
 
 TEST_CASE("rmpkit study --slurm writes the job scripts docs/cluster.md shows, and its options' problems by message",
           "[study][cli][slurm]") {

@@ -143,6 +143,12 @@ void readColumns(const std::string& path, StudyTable& table, long long& rows) {
     table.shard.runs = shard["runs"].as<long long>();
     table.shard.study_runs = shard["study_runs"].as<long long>();
     rows = shard["rows"].as<long long>();
+    const StudyShard& read = table.shard;
+    if (read.count < 1 || read.index < 1 || read.index > read.count || read.study_runs < 0 || rows < 0 ||
+        read.runs != shardRunCount(read.study_runs, read.index, read.count))
+      throw std::invalid_argument("shard " + std::to_string(read.index) + " of " + std::to_string(read.count) +
+                                  " with " + std::to_string(read.runs) + " of " + std::to_string(read.study_runs) +
+                                  " runs is not a shard");
   } catch (const std::exception& problem) {
     throw Error(path + ": error: malformed column descriptions (" + problem.what() +
                 "); expected {axes, pooled, item, columns: [{name, kind: key|flag|figure, heading, missing}], shard: "
