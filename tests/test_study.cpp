@@ -319,6 +319,14 @@ TEST_CASE("a shard with a complete CSV is not run again, and merge names missing
                                               "of 4 runs is not a shard); expected {axes, pooled, item, columns: "));
   std::ofstream(described) << description;
 
+  // A description from before shards were described (no shard) is refused too.
+  std::ofstream(described) << description.substr(0, description.find(", \"shard\"")) << "}\n";
+  const auto undescribed = test::runCli("merge " + parts);
+  CHECK(undescribed.exit_code == 2);
+  CHECK_THAT(undescribed.err, Catch::StartsWith(described + ": error: malformed column descriptions (no shard); "
+                                                "expected {axes, pooled, item, columns: "));
+  std::ofstream(described) << description;
+
   // Shards of one study split two ways do not merge, nor does one shard given twice.
   REQUIRE(test::runCli("study " + study + " --shard 1/3 --out " + parts).exit_code == 0);
   const auto mixed = test::runCli("merge " + parts);
@@ -380,8 +388,28 @@ TEST_CASE("rmpkit study --slurm writes the job scripts docs/cluster.md shows, an
     CHECK(test::runCli("study " + small + " --slurm --time " + time).exit_code == 0);
   CHECK_FALSE(std::filesystem::exists(dir + "/bad/study.csv"));  // --slurm writes the scripts, runs nothing
 
-  // --submit without Slurm's sbatch: the failure and what to install.
+  // --submit with a stand-in sbatch that logs its arguments: the array, then the merge after it (afterok).
+  std::filesystem::create_directories(dir + "/fake");
+  std::ofstream(dir + "/fake/sbatch") << "#!/bin/sh\necho \"$@\" >> " << dir << "/fake/calls\n"
+                                      << "case \"$*\" in *dependency*) echo 42 ;; *) echo \"${FAKE_ANSWER:-41;cluster}\" ;; esac\n";
+  std::filesystem::permissions(dir + "/fake/sbatch", std::filesystem::perms::owner_all);
   const std::string path = std::getenv("PATH");
+  setenv("PATH", (dir + "/fake:" + path).c_str(), 1);
+  const auto submitted = test::runCli("study " + small + " --slurm --submit");
+  setenv("FAKE_ANSWER", "queued", 1);
+  const auto garbled = test::runCli("study " + small + " --slurm --submit");
+  unsetenv("FAKE_ANSWER");
+  CHECK(submitted.exit_code == 0);
+  CHECK_THAT(submitted.out, Catch::EndsWith("submitted the array as job 41 and the merge as job 42 (afterok:41); the "
+                                            "table: " + dir + "/bad/study.csv, the logs: " + dir + "/bad/slurm/\n"));
+  CHECK_THAT(readText(dir + "/fake/calls"), Catch::StartsWith("--parsable " + dir + "/bad/slurm/shards.sbatch\n"
+                                                            "--parsable --dependency=afterok:41 " + dir +
+                                                            "/bad/slurm/merge.sbatch\n"));
+  CHECK(garbled.exit_code == 2);
+  CHECK(garbled.err == "rmpkit study: error: 'sbatch --parsable " + dir + "/bad/slurm/shards.sbatch' answered 'queued'; "
+                       "expected a job id (sbatch --parsable)\n");
+
+  // --submit without Slurm's sbatch: the failure and what to install.
   setenv("PATH", (dir + "/empty").c_str(), 1);
   const auto submit = test::runCli("study " + small + " --slurm --submit");
   setenv("PATH", path.c_str(), 1);

@@ -61,8 +61,10 @@ std::string runCapturing(const std::string& command) {
 /// The job id in sbatch --parsable's answer ("123" or "123;cluster").
 std::string jobId(const std::string& answer, const std::string& command) {
   const std::string id = answer.substr(0, answer.find_first_of(";\n"));
-  if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
-    throw Error("rmpkit study: error: '" + command + "' answered '" + answer + "'; expected a job id (sbatch --parsable)");
+  if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
+    const std::string said = answer.substr(0, answer.find_last_not_of(" \n") + 1);
+    throw Error("rmpkit study: error: '" + command + "' answered '" + said + "'; expected a job id (sbatch --parsable)");
+  }
   return id;
 }
 
