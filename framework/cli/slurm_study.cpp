@@ -48,7 +48,8 @@ std::string runCapturing(const std::string& command) {
   if (pipe == nullptr) throw Error("rmpkit study: error: cannot start '" + command + "'");
   std::string output;
   std::array<char, 4096> buffer{};
-  for (std::size_t got; (got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;) output.append(buffer.data(), got);
+  for (std::size_t got; (got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;)
+    output.append(buffer.data(), got);
   const int status = pclose(pipe);
   if (status != 0) {
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -63,7 +64,8 @@ std::string jobId(const std::string& answer, const std::string& command) {
   const std::string id = answer.substr(0, answer.find_first_of(";\n"));
   if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
     const std::string said = answer.substr(0, answer.find_last_not_of(" \n") + 1);
-    throw Error("rmpkit study: error: '" + command + "' answered '" + said + "'; expected a job id (sbatch --parsable)");
+    throw Error("rmpkit study: error: '" + command + "' answered '" + said +
+                "'; expected a job id (sbatch --parsable)");
   }
   return id;
 }
@@ -82,7 +84,8 @@ SlurmScripts writeSlurmScripts(const SlurmStudyRequest& request) {
   SlurmScripts scripts{dir + "/shards.sbatch", dir + "/merge.sbatch", ""};
   writeScript(scripts.shards,
               "#!/bin/bash\n"
-              "# " + request.study + " as a Slurm job array: task I runs shard I of " + count + " (rmpkit study --slurm).\n"
+              "# " + request.study + " as a Slurm job array: task I runs shard I of " + count +
+                  " (rmpkit study --slurm).\n"
               "# A shard whose CSV is complete already is not run again: resubmitting resumes.\n" +
                   commonDirectives(request, name, dir + "/shard-%a.log") +
                   "#SBATCH --array=1-" + count + "\n"

@@ -289,8 +289,9 @@ int runMergeCommand(const std::vector<std::string>& args) {
   StudyTable rows;
   std::vector<StudyTable> parts;
   for (const auto& f : files) parts.push_back(readStudyCsv(f));
-  const std::string shard_dir =
-      std::filesystem::is_directory(inputs[0]) ? inputs[0] : std::filesystem::path(files.front()).parent_path().string();
+  const std::string shard_dir = std::filesystem::is_directory(inputs[0])
+                                    ? inputs[0]
+                                    : std::filesystem::path(files.front()).parent_path().string();
   checkShards(parts, files, shard_dir.empty() ? "." : shard_dir);
   for (std::size_t p = 0; p < parts.size(); ++p) {
     const std::string& f = files[p];

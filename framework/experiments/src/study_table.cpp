@@ -135,7 +135,8 @@ void readColumns(const std::string& path, StudyTable& table, long long& rows) {
       table.columns.push_back(column);
     }
     const YAML::Node shard = root["shard"];
-    if (!shard.IsDefined() || !shard.IsMap()) throw std::invalid_argument("no shard");  // IsDefined: false, not a throw, for a missing key
+    // IsDefined first: on a missing key it answers false where IsMap would throw yaml-cpp's "invalid node".
+    if (!shard.IsDefined() || !shard.IsMap()) throw std::invalid_argument("no shard");
     table.shard.study = shard["study"].as<std::string>();
     table.shard.options = shard["options"].as<std::string>();
     table.shard.index = shard["index"].as<int>();
