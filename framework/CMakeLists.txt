@@ -93,7 +93,7 @@ target_include_directories(rmpkit_view PUBLIC
 target_link_libraries(rmpkit_view PUBLIC rmpkit_live PRIVATE Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
 set_target_properties(rmpkit_view PROPERTIES OUTPUT_NAME rmpkit_view EXPORT_NAME view)
 
-add_executable(rmpkit cli/main.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp
+add_executable(rmpkit cli/main.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp cli/slurm_study.cpp
   cli/plot_command.cpp cli/new_plugin_command.cpp cli/live_command.cpp cli/view_command.cpp)
 target_link_libraries(rmpkit PRIVATE rmpkit_view rmpkit_live rmpkit_experiments rmpkit_core)
 # RMPKIT_SOURCE_DIR: where `rmpkit plot` finds tools/rmpkit_plot.py when it is not installed next to the binary.
