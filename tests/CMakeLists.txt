@@ -110,10 +110,16 @@ add_test(NAME "plot: rmpkit plot writes valid PNG figures of runs and studies"
 
 # `rmpkit study --slurm --submit` on a real one-node Slurm started by the test (munge, slurmctld, slurmd; root needed),
 # its merged table against the local one, and a failed array task found by merge and rerun alone. It skips (exit 77,
-# the reason in its output) where Slurm cannot start. In the sanitizer build the jobs run the instrumented rmpkit.
-add_test(NAME "slurm: a study through a real Slurm job array equals the local one, and a failed shard is rerun alone"
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:rmpkit> ${PROJECT_SOURCE_DIR}
-          ${PROJECT_BINARY_DIR}/slurm-test)
+# the reason in its output) where Slurm cannot start. The sanitizer build skips it too (the plain build runs it): its
+# jobs run the same study code the study tests run there, at a minute and a half of the suite's time.
+if(RMPKIT_SANITIZE)
+  add_test(NAME "slurm: a study through a real Slurm job array equals the local one, and a failed shard is rerun alone"
+    COMMAND sh -c "echo 'skipped: in the sanitizer build (the plain build runs it)'; exit 77")
+else()
+  add_test(NAME "slurm: a study through a real Slurm job array equals the local one, and a failed shard is rerun alone"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:rmpkit> ${PROJECT_SOURCE_DIR}
+            ${PROJECT_BINARY_DIR}/slurm-test)
+endif()
 set_tests_properties("slurm: a study through a real Slurm job array equals the local one, and a failed shard is rerun alone"
   PROPERTIES SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "^skipped: " TIMEOUT 300)
 

@@ -49,11 +49,17 @@ if(RMPKIT_BUILD_TESTS)
     else()
       set(name "viewer: the WebSocket survives hostile clients and counts every message it drops")
     endif()
-    add_test(NAME "${name}"
-      COMMAND ${RMPKIT_NODE} ${web_build}/tests/${test}.test.mjs $<TARGET_FILE:rmpkit> ${PROJECT_SOURCE_DIR}
-              ${CMAKE_BINARY_DIR}/web-tests/${test}
-      WORKING_DIRECTORY ${web_build})
+    # The sanitizer build runs the WebSocket test (the server's C++ under ASan) and skips the two browser tests,
+    # whose time goes to Chromium drawing (the plain build runs them); both builds list the same tests.
+    if(RMPKIT_SANITIZE AND NOT test STREQUAL "websocket")
+      add_test(NAME "${name}" COMMAND sh -c "echo 'skipped in the sanitizer build: the plain build runs it'; exit 77")
+    else()
+      add_test(NAME "${name}"
+        COMMAND ${RMPKIT_NODE} ${web_build}/tests/${test}.test.mjs $<TARGET_FILE:rmpkit> ${PROJECT_SOURCE_DIR}
+                ${CMAKE_BINARY_DIR}/web-tests/${test}
+        WORKING_DIRECTORY ${web_build})
+    endif()
     # Chromium's software rendering takes both cores while it draws.
-    set_tests_properties("${name}" PROPERTIES TIMEOUT 300 PROCESSORS 2)
+    set_tests_properties("${name}" PROPERTIES TIMEOUT 300 PROCESSORS 2 SKIP_RETURN_CODE 77)
   endforeach()
 endif()
