@@ -1,6 +1,7 @@
 // `rmpkit study` and `rmpkit merge`: many runs of experiment variants over seeds, in parallel or in shards.
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <tuple>
 #include <iostream>
@@ -138,121 +139,149 @@ void writeOutputs(const std::string& dir, const std::string& csv_name, const Stu
 
 }  // namespace
 
-int runStudyCommand(const std::vector<std::string>& args) {
+/// What `rmpkit study` was asked.
+struct StudyArguments {
   std::string file, out_dir;
   StudyOptions options;
-  options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int seeds = 0;
   bool slurm = false, shard_given = false, jobs_given = false;
   SlurmStudyRequest request;
   std::vector<std::string> slurm_only;  // the options given that need --slurm
+};
+
+/// Applies the Slurm options (--array-size, --cpus, --partition, --time, --submit); false if arg is none of them.
+bool slurmOption(StudyArguments& a, const std::string& arg, const std::function<std::string()>& value) {
+  SlurmStudyRequest& request = a.request;
+  if (arg == "--array-size") {
+    request.array_size = parseCount("--array-size", value(), 1);
+  } else if (arg == "--cpus") {
+    request.cpus = parseCount("--cpus", value(), 1);
+  } else if (arg == "--partition") {
+    request.partition = value();
+    if (request.partition.empty() ||
+        request.partition.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.,") !=
+            std::string::npos)
+      throw UsageError("--partition expects Slurm partition names (letters, digits, '_', '-', '.', ',' between "
+                       "several); got '" + request.partition + "'\n" + kStudyUsage);
+  } else if (arg == "--time") {
+    request.time = value();
+    if (!isSlurmTime(request.time))
+      throw UsageError("--time expects a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS); "
+                       "got '" + request.time + "'\n" + kStudyUsage);
+  } else if (arg == "--submit") {
+    request.submit = true;
+  } else {
+    return false;
+  }
+  a.slurm_only.push_back(arg);
+  return true;
+}
+
+/// --shard I/N into the options.
+void shardOption(StudyArguments& a, const std::string& text) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) throw UsageError("--shard expects I/N (e.g. 2/8); got '" + text + "'\n" + kStudyUsage);
+  a.options.shard_index = parseCount("--shard", text.substr(0, slash), 1);
+  a.options.shard_count = parseCount("--shard", text.substr(slash + 1), 1);
+  if (a.options.shard_index > a.options.shard_count)
+    throw UsageError("--shard I/N needs I <= N; got '" + text + "'\n" + kStudyUsage);
+  a.shard_given = true;
+}
+
+StudyArguments parseStudyArguments(const std::vector<std::string>& args) {
+  StudyArguments a;
+  a.options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
-    auto value = [&]() -> std::string {
+    const std::function<std::string()> value = [&]() -> std::string {
       if (i + 1 >= args.size()) throw UsageError(arg + " needs a value\n" + kStudyUsage);
       return args[++i];
     };
     if (arg == "--out") {
-      out_dir = value();
+      a.out_dir = value();
     } else if (arg == "--jobs") {
-      options.jobs = parseCount("--jobs", value(), 1);
-      jobs_given = true;
+      a.options.jobs = parseCount("--jobs", value(), 1);
+      a.jobs_given = true;
     } else if (arg == "--slurm") {
-      slurm = true;
-    } else if (arg == "--array-size") {
-      request.array_size = parseCount("--array-size", value(), 1);
-      slurm_only.push_back(arg);
-    } else if (arg == "--cpus") {
-      request.cpus = parseCount("--cpus", value(), 1);
-      slurm_only.push_back(arg);
-    } else if (arg == "--partition") {
-      request.partition = value();
-      if (request.partition.empty() ||
-          request.partition.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.,") !=
-              std::string::npos)
-        throw UsageError("--partition expects Slurm partition names (letters, digits, '_', '-', '.', ',' between "
-                         "several); got '" + request.partition + "'\n" + kStudyUsage);
-      slurm_only.push_back(arg);
-    } else if (arg == "--time") {
-      request.time = value();
-      if (!isSlurmTime(request.time))
-        throw UsageError("--time expects a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS); "
-                         "got '" + request.time + "'\n" + kStudyUsage);
-      slurm_only.push_back(arg);
-    } else if (arg == "--submit") {
-      request.submit = true;
-      slurm_only.push_back(arg);
+      a.slurm = true;
+    } else if (slurmOption(a, arg, value)) {
     } else if (arg == "--seeds") {
-      seeds = parseCount("--seeds", value(), 1);
+      a.seeds = parseCount("--seeds", value(), 1);
     } else if (arg == "--shard") {
-      const std::string text = value();
-      const std::size_t slash = text.find('/');
-      if (slash == std::string::npos) throw UsageError("--shard expects I/N (e.g. 2/8); got '" + text + "'\n" + kStudyUsage);
-      options.shard_index = parseCount("--shard", text.substr(0, slash), 1);
-      options.shard_count = parseCount("--shard", text.substr(slash + 1), 1);
-      if (options.shard_index > options.shard_count)
-        throw UsageError("--shard I/N needs I <= N; got '" + text + "'\n" + kStudyUsage);
-      shard_given = true;
+      shardOption(a, value());
     } else if (!arg.empty() && arg[0] == '-') {
       throw UsageError("unknown option '" + arg + "'\n" + kStudyUsage);
-    } else if (file.empty()) {
-      file = arg;
+    } else if (a.file.empty()) {
+      a.file = arg;
     } else {
       throw UsageError("unexpected argument '" + arg + "'; one study file is taken\n" + kStudyUsage);
     }
   }
-  if (file.empty()) throw UsageError("missing the study file\n" + std::string(kStudyUsage));
-  if (!slurm && !slurm_only.empty())
-    throw UsageError(slurm_only.front() + " applies only with --slurm\n" + kStudyUsage);
-  if (slurm && shard_given)
+  if (a.file.empty()) throw UsageError("missing the study file\n" + std::string(kStudyUsage));
+  if (!a.slurm && !a.slurm_only.empty())
+    throw UsageError(a.slurm_only.front() + " applies only with --slurm\n" + kStudyUsage);
+  if (a.slurm && a.shard_given)
     throw UsageError("--slurm runs every shard as an array task; it takes no --shard\n" + std::string(kStudyUsage));
-  if (slurm && jobs_given)
+  if (a.slurm && a.jobs_given)
     throw UsageError("--slurm: each array task runs --cpus runs at a time; it takes no --jobs\n" +
                      std::string(kStudyUsage));
+  if (a.out_dir.empty()) a.out_dir = "out/" + std::filesystem::path(a.file).stem().string();
+  return a;
+}
+
+/// Prints every diagnostic of a study or configuration error and their count; returns the bad-input exit code.
+int printDiagnostics(const ConfigError& error) {
+  for (const auto& diagnostic : error.diagnostics()) std::cerr << diagnostic.format() << "\n";
+  std::cerr << error.diagnostics().size() << (error.diagnostics().size() == 1 ? " error" : " errors") << "\n";
+  return kExitBadInput;
+}
+
+/// `--slurm`: the job scripts for the whole study (and their submission with --submit).
+int slurmStudy(StudyArguments& a, const StudySpec& spec, const std::string& rerun_options) {
+  SlurmStudyRequest& request = a.request;
+  const long long runs = studyRunCount(spec);
+  if (request.array_size == 0) request.array_size = static_cast<int>(std::min<long long>(runs, kDefaultArraySize));
+  if (request.array_size > runs)
+    throw UsageError("--array-size " + std::to_string(request.array_size) + " is more than the study's " +
+                     std::to_string(runs) + " runs; give at most " + std::to_string(runs) + "\n" + kStudyUsage);
+  request.rmpkit = std::filesystem::canonical("/proc/self/exe").string();
+  request.study = std::filesystem::absolute(a.file).lexically_normal().string();
+  request.out_dir = std::filesystem::absolute(a.out_dir).lexically_normal().string();
+  request.options = rerun_options;
+  return runSlurmStudy(request);
+}
+
+int runStudyCommand(const std::vector<std::string>& args) {
+  StudyArguments a = parseStudyArguments(args);
   StudySpec spec;
   try {
-    spec = loadStudy(file);
+    spec = loadStudy(a.file);
   } catch (const ConfigError& error) {
-    for (const auto& diagnostic : error.diagnostics()) std::cerr << diagnostic.format() << "\n";
-    std::cerr << error.diagnostics().size() << (error.diagnostics().size() == 1 ? " error" : " errors") << "\n";
-    return kExitBadInput;
+    return printDiagnostics(error);
   }
-  if (seeds > 0) {
+  if (a.seeds > 0) {
     spec.seeds.clear();
-    for (int s = 1; s <= seeds; ++s) spec.seeds.push_back(static_cast<unsigned long long>(s));
+    for (int s = 1; s <= a.seeds; ++s) spec.seeds.push_back(static_cast<unsigned long long>(s));
   }
-  if (out_dir.empty()) out_dir = "out/" + std::filesystem::path(file).stem().string();
-  const std::string rerun_options = seeds > 0 ? "--seeds " + std::to_string(seeds) : "";
-  if (slurm) {
-    const long long runs = studyRunCount(spec);
-    if (request.array_size == 0) request.array_size = static_cast<int>(std::min<long long>(runs, kDefaultArraySize));
-    if (request.array_size > runs)
-      throw UsageError("--array-size " + std::to_string(request.array_size) + " is more than the study's " +
-                       std::to_string(runs) + " runs; give at most " + std::to_string(runs) + "\n" + kStudyUsage);
-    request.rmpkit = std::filesystem::canonical("/proc/self/exe").string();
-    request.study = std::filesystem::absolute(file).lexically_normal().string();
-    request.out_dir = std::filesystem::absolute(out_dir).lexically_normal().string();
-    request.options = rerun_options;
-    return runSlurmStudy(request);
-  }
-  const std::string csv = shardCsvName(options.shard_index, options.shard_count, shard_given);
-  if (shard_given && shardComplete(out_dir + "/" + csv, spec, options, rerun_options)) {
-    std::cout << "shard " << options.shard_index << "/" << options.shard_count << ": " << out_dir << "/" << csv
+  const std::string rerun_options = a.seeds > 0 ? "--seeds " + std::to_string(a.seeds) : "";
+  if (a.slurm) return slurmStudy(a, spec, rerun_options);
+  StudyOptions& options = a.options;
+  const std::string csv = shardCsvName(options.shard_index, options.shard_count, a.shard_given);
+  if (a.shard_given && shardComplete(a.out_dir + "/" + csv, spec, options, rerun_options)) {
+    std::cout << "shard " << options.shard_index << "/" << options.shard_count << ": " << a.out_dir << "/" << csv
               << " is complete already; not run again (delete it to run the shard again)\n";
     return kExitOk;
   }
-  options.out_dir = out_dir;
+  options.out_dir = a.out_dir;
   options.progress = [](const std::string& line) { std::cerr << line << "\n"; };
   StudyTable rows;
   try {
     rows = runStudy(spec, options);
   } catch (const ConfigError& error) {
-    for (const auto& diagnostic : error.diagnostics()) std::cerr << diagnostic.format() << "\n";
-    std::cerr << error.diagnostics().size() << (error.diagnostics().size() == 1 ? " error" : " errors") << "\n";
-    return kExitBadInput;
+    return printDiagnostics(error);
   }
   rows.shard.options = rerun_options;
-  writeOutputs(out_dir, csv, rows);
+  writeOutputs(a.out_dir, csv, rows);
   return kExitOk;
 }
 
