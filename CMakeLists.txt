@@ -41,7 +41,9 @@ if(RMPKIT_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "RMPKIT_BUILD_FUZZERS needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  # Coverage feedback (fuzzer-no-link) only where the fuzzers' inputs are parsed (RMPKIT_FUZZED_SOURCES in
+  # framework/CMakeLists.txt): instrumenting everything made the sanitizer pass's closed-loop tests 3x slower.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

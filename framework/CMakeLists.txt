@@ -34,6 +34,14 @@ add_library(rmpkit_core SHARED
   core/src/world.cpp
 )
 add_library(rmpkit::core ALIAS rmpkit_core)
+if(RMPKIT_BUILD_FUZZERS)
+  # The parsers tests/fuzz drives: the configuration loader, the URDF reader and the mesh reader.
+  set_source_files_properties(
+    core/src/config/input_sections.cpp core/src/config/overrides.cpp core/src/config/sections.cpp
+    core/src/config/tree_section.cpp core/src/config/world_section.cpp core/src/config/yaml_reader.cpp
+    core/src/configuration.cpp core/src/errors.cpp core/src/parameters.cpp core/src/robot_model.cpp core/src/world.cpp
+    PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
 target_include_directories(rmpkit_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
   $<INSTALL_INTERFACE:include>)

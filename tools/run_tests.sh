@@ -4,7 +4,7 @@
 # it, and fuzzes the configuration loader for a bounded time with the same build (libFuzzer).
 #   tools/run_tests.sh                 everything (what CI runs)
 #   tools/run_tests.sh --no-sanitize   the plain build only (no fuzzing, no sanitizers)
-#   RMPKIT_FUZZ_SECONDS=N              fuzzing time in seconds (default 30; 0 skips it)
+#   RMPKIT_FUZZ_SECONDS=N              fuzzing time in seconds, split over the three fuzzers (default 40; 0 skips it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -43,19 +43,28 @@ build_and_test() {  # build_dir, extra cmake arguments...
   (cd "$dir" && ctest -j "$jobs" --output-on-failure)
 }
 
-fuzz() {  # the fuzzer built in build-sanitize
-  local seconds=${RMPKIT_FUZZ_SECONDS:-30}
-  [[ $seconds -gt 0 ]] || return 0
-  echo "== fuzzing the configuration loader for ${seconds} s =="
+fuzz_one() {  # target, corpus folder, seconds: one libFuzzer target of build-sanitize, from a copy of its corpus
+  local target=$1 corpus=$2 seconds=$3
+  echo "== fuzzing ${target} for ${seconds} s =="
   local work
   work=$(mktemp -d)
-  cp tests/fuzz/corpus/* "$work"/
+  cp "tests/fuzz/$corpus"/* "$work"/
+  # -timeout: an input that takes over 10 s is reported as a hang (libFuzzer's default is 20 minutes).
   # Crash reproducers, if any, are written to build-sanitize/.
-  (cd build-sanitize && "$root/build-sanitize/bin/rmpkit_config_fuzzer" "$work" -max_total_time="$seconds" \
-       -max_len=4096 -rss_limit_mb=4096 -print_final_stats=1 > fuzz.log 2>&1) || {
-    tail -n 60 build-sanitize/fuzz.log; rm -rf "$work"; echo "fuzzing found a problem (build-sanitize/fuzz.log)" >&2; return 1; }
-  grep -E "^Done|stat::number_of_executed_units" build-sanitize/fuzz.log || true
+  (cd build-sanitize && "$root/build-sanitize/bin/rmpkit_${target}_fuzzer" "$work" -max_total_time="$seconds" \
+       -timeout=10 -max_len=4096 -rss_limit_mb=4096 -print_final_stats=1 > "fuzz-$target.log" 2>&1) || {
+    tail -n 60 "build-sanitize/fuzz-$target.log"; rm -rf "$work"
+    echo "fuzzing found a problem (build-sanitize/fuzz-$target.log)" >&2; return 1; }
+  grep -E "^Done|stat::number_of_executed_units" "build-sanitize/fuzz-$target.log" || true
   rm -rf "$work"
+}
+
+fuzz() {  # the fuzzers built in build-sanitize: half the time on the configuration loader, a quarter each on URDF and mesh
+  local seconds=${RMPKIT_FUZZ_SECONDS:-40}
+  [[ $seconds -gt 0 ]] || return 0
+  fuzz_one config config_corpus $(( seconds / 2 ))
+  fuzz_one urdf urdf_corpus $(( (seconds + 3) / 4 ))
+  fuzz_one mesh mesh_corpus $(( (seconds + 3) / 4 ))
 }
 
 if [[ $sanitize -eq 1 ]]; then

@@ -2,6 +2,7 @@
 // urdfdom for the model itself, with its console output captured into our messages.
 #include "rmpkit/robot_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -90,6 +91,7 @@ struct LinkIndex {
   std::set<std::string> names;
   std::vector<std::string> list;
   std::map<std::string, std::string> parent_of_child;
+  std::map<std::string, const TiXmlElement*> joint_of_child;  ///< child link → the <joint> it hangs from
 };
 
 /// A joint's <parent> and <child>: present, naming existing links, every link the child of one joint.
@@ -109,6 +111,7 @@ void checkJointLinks(const TiXmlElement* joint, const std::string& name, const s
     }
     if (std::string(role) == "child") {
       auto [it, inserted] = links.parent_of_child.emplace(link, name);
+      if (inserted) links.joint_of_child.emplace(link, joint);
       if (!inserted)
         errors.push_back(whereIs(source, element) + "link '" + std::string(link) + "' is the child of both joint '" +
                          it->second + "' and joint '" + name + "'");
@@ -175,6 +178,60 @@ void checkJoint(const TiXmlElement* joint, const std::string& source, std::set<s
   if (type == "revolute" || type == "continuous" || type == "prismatic") checkJointAxis(joint, name, source, errors);
 }
 
+/// Every <origin> (of joints, collisions, visuals, inertials): xyz and rpy, where given, are 3 finite numbers.
+void checkOrigins(const TiXmlElement* element, const std::string& source, std::vector<std::string>& errors,
+                  const std::string& owner = "") {
+  const char* name = element->Attribute("name");
+  const std::string described = name ? std::string(" of ") + element->Value() + " '" + name + "'" : owner;
+  for (const TiXmlElement* child = element->FirstChildElement(); child; child = child->NextSiblingElement()) {
+    if (std::string(child->Value()) == "origin") {
+      for (const char* attribute : {"xyz", "rpy"}) {
+        const char* text = child->Attribute(attribute);
+        if (text == nullptr) continue;
+        std::istringstream stream(text);
+        double v[3];
+        stream >> v[0] >> v[1] >> v[2];
+        std::string rest;
+        if (stream.fail() || !(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2])) || (stream >> rest))
+          errors.push_back(whereIs(source, child) + "<origin " + attribute + "=\"" + text + "\">" +
+                           (name ? "" : std::string(" in <") + element->Value() + ">") + described +
+                           ": expected 3 finite numbers");
+      }
+    }
+    checkOrigins(child, source, errors, described);
+  }
+}
+
+/// Joints whose parent links lead back to their own child: urdfdom would drop those links without a word.
+void checkNoLoop(const LinkIndex& links, const std::string& source, std::vector<std::string>& errors) {
+  std::set<std::string> reported;
+  for (const auto& [start, ignored] : links.joint_of_child) {
+    std::vector<std::string> path{start};
+    std::string link = start;
+    while (true) {
+      const auto joint = links.joint_of_child.find(link);
+      if (joint == links.joint_of_child.end()) break;
+      const char* parent = joint->second->FirstChildElement("parent")->Attribute("link");
+      link = parent ? parent : "";
+      if (link == start) {
+        if (reported.count(start) != 0) break;
+        std::string cycle = start;  // parent -> child
+        for (auto it = path.rbegin(); it != path.rend(); ++it) cycle += " -> " + *it;
+        std::string joints;
+        for (const auto& member : path) {
+          reported.insert(member);
+          joints += std::string(joints.empty() ? "" : ", ") + "'" + links.parent_of_child.at(member) + "'";
+        }
+        errors.push_back(whereIs(source, links.joint_of_child.at(start)) + "the joints form a loop of links (parent -> child): " + cycle + " through joints " +
+                         joints + " (a URDF is a tree: each link hangs from one joint, and a chain of parents ends at the root)");
+        break;
+      }
+      if (std::find(path.begin(), path.end(), link) != path.end()) break;  // a loop above, not through start
+      path.push_back(link);
+    }
+  }
+}
+
 /// Checks the URDF text for the problems users make most, each with its line and column.
 std::vector<std::string> precheckUrdf(const std::string& xml, const std::string& source) {
   std::vector<std::string> errors;
@@ -197,6 +254,8 @@ std::vector<std::string> precheckUrdf(const std::string& xml, const std::string&
   std::set<std::string> joint_names;
   for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint; joint = joint->NextSiblingElement("joint"))
     checkJoint(joint, source, joint_names, links, errors);
+  checkOrigins(robot, source, errors);
+  checkNoLoop(links, source, errors);
   return errors;
 }
 

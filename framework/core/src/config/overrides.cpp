@@ -28,8 +28,9 @@ class OverrideWalk {
     current_.reset(root);
     for (std::size_t i = 0; i < segments.size(); ++i) {
       const std::string& key = segments[i];
-      if (!enterChildren(key)) return std::nullopt;
-      if (level_ == Level::TreeNode && key == "children") {
+      const bool last = i + 1 == segments.size();
+      if (!enterChildren(key, last)) return std::nullopt;
+      if (level_ == Level::TreeNode && key == "children" && !last) {
         level_ = Level::TreeNodes;
         continue;  // enterChildren went through 'children' already
       }
@@ -51,11 +52,12 @@ class OverrideWalk {
     diagnostics_.push_back(Diagnostic{"--set " + expression_, "", "", message, std::move(notes)});
   }
 
-  /// A child addressed by name directly under its parent node goes through 'children'.
-  bool enterChildren(const std::string& key) {
+  /// A child addressed by name directly under its parent node goes through 'children'; 'children' as the last
+  /// segment is the node's key itself (the value replaces the children).
+  bool enterChildren(const std::string& key, bool last) {
     if (level_ != Level::TreeNode) return true;
     const bool node_key = std::find(kNodeKeys.begin(), kNodeKeys.end(), key) != kNodeKeys.end();
-    if (node_key && key != "children") return true;
+    if (node_key && (key != "children" || last)) return true;
     YAML::Node children = child(current_, "children");
     if (!children.IsDefined() || !children.IsMap()) {
       if (key == "children")
@@ -85,7 +87,8 @@ class OverrideWalk {
   /// Goes one segment down (next: the following segment, null at the last); sets the value at the last.
   bool step(const std::string& key, const std::string* next, const YAML::Node& value) {
     if (current_.IsSequence()) {
-      const std::size_t index = isIndex(key) ? std::stoul(key) : current_.size();
+      // More than 9 digits is past any list a configuration holds (and past what stoul may read).
+      const std::size_t index = isIndex(key) && key.size() <= 9 ? std::stoul(key) : current_.size();
       if (index >= current_.size()) {
         fail("'" + key + "' is not an index of the list it names (" + std::to_string(current_.size()) + " entries)");
         return false;

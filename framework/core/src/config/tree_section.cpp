@@ -30,7 +30,11 @@ class TreeBuilder {
   void buildChildren(const YAML::Node& nodes, std::optional<NodeId> parent, const std::string& parent_path,
                      const std::string& yaml_path) {
     if (!nodes.IsMap()) {
-      reader_.error(nodes, yaml_path, parent_path, "", "expected a mapping of named nodes; got " + describeFound(nodes));
+      // Below a node, the value is its 'children' key (and a --set of it names that key).
+      const bool top = parent_path == "/tree";
+      reader_.error(nodes, top ? yaml_path : yaml_path + ".children", parent_path, "",
+                    std::string(top ? "expected" : "'children' must be") + " a mapping of named nodes; got " +
+                        describeFound(nodes));
       return;
     }
     std::set<std::string> names;
@@ -163,7 +167,7 @@ class TreeBuilder {
     const bool has_children = children.IsDefined() && !children.IsNull() && !(children.IsMap() && children.size() == 0);
     if (plugin != nullptr && plugin->entry->kind == PluginKind::LeafPolicy && has_children) {
       reader_.error(children, yaml_path + ".children", path, id, "children under a leaf policy; only task maps have children");
-      ok = false;
+      return;
     }
     std::optional<NodeId> built;
     if (ok && parent) built = addNode(*plugin, params, params_node, type_node, name, *parent, path, yaml_path, options);
