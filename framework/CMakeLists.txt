@@ -35,12 +35,13 @@ add_library(rmpkit_core SHARED
 )
 add_library(rmpkit::core ALIAS rmpkit_core)
 if(RMPKIT_BUILD_FUZZERS)
-  # The parsers tests/fuzz drives: the configuration loader, the URDF reader and the mesh reader.
-  set_source_files_properties(
+  # The parsers tests/fuzz drives (the configuration loader, the URDF reader, the mesh reader): the only sources built
+  # with libFuzzer's coverage feedback.
+  set(RMPKIT_FUZZED_SOURCES
     core/src/config/input_sections.cpp core/src/config/overrides.cpp core/src/config/sections.cpp
     core/src/config/tree_section.cpp core/src/config/world_section.cpp core/src/config/yaml_reader.cpp
-    core/src/configuration.cpp core/src/errors.cpp core/src/parameters.cpp core/src/robot_model.cpp core/src/world.cpp
-    PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+    core/src/configuration.cpp core/src/errors.cpp core/src/parameters.cpp core/src/robot_model.cpp core/src/world.cpp)
+  set_source_files_properties(${RMPKIT_FUZZED_SOURCES} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 endif()
 target_include_directories(rmpkit_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
@@ -101,7 +102,7 @@ target_include_directories(rmpkit_view PUBLIC
 target_link_libraries(rmpkit_view PUBLIC rmpkit_live PRIVATE Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
 set_target_properties(rmpkit_view PROPERTIES OUTPUT_NAME rmpkit_view EXPORT_NAME view)
 
-add_executable(rmpkit cli/main.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp cli/slurm_study.cpp
+add_executable(rmpkit cli/main.cpp cli/arguments.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp cli/slurm_study.cpp
   cli/plot_command.cpp cli/new_plugin_command.cpp cli/live_command.cpp cli/view_command.cpp)
 target_link_libraries(rmpkit PRIVATE rmpkit_view rmpkit_live rmpkit_experiments rmpkit_core)
 # RMPKIT_SOURCE_DIR: where `rmpkit plot` finds tools/rmpkit_plot.py when it is not installed next to the binary.

@@ -77,7 +77,7 @@ target_link_libraries(rmpkit_tests PRIVATE rmpkit_test_main rmpkit_test_support 
 add_dependencies(rmpkit_tests rmpkit rmpkit_robot_loop)
 add_subdirectory(plugins)
 # The tests load the test plugins (and the in-tree ones, see the top-level CMakeLists.txt): build them first.
-add_dependencies(rmpkit_tests rmpkit_plugin_test_kinds rmpkit_plugin_abi_mismatch rmpkit_plugin_duplicate_id
+add_dependencies(rmpkit_tests rmpkit_plugin_test_kinds rmpkit_plugin_malformed_schema rmpkit_plugin_abi_mismatch rmpkit_plugin_duplicate_id
   rmpkit_plugin_missing_manifest rmpkit_plugin_not_a_plugin rmpkit_plugin_wrong_prefix)
 # --warn NoTests: a ctest entry that matches no test case fails instead of passing with "No tests ran" (CMake
 # splits a test name at ';' into entries that match nothing, so such a test never ran).

@@ -80,7 +80,76 @@ TEST_CASE("rmpkit run writes its outputs and reports, and a failed run exits 1 a
 
   const Run bad_seed = runCli("run " + kExample + " --seed -3");
   CHECK(bad_seed.exit_code == 2);
-  CHECK(bad_seed.err == "rmpkit run: error: --seed: '-3' is not a non-negative integer\n");
+  CHECK(bad_seed.err == "rmpkit run: error: --seed: expected a whole number from 0 to 18446744073709551615; got '-3'\n");
+  // Past 2^64 - 1 a seed is refused, not clamped (every oversized seed would be the same run).
+  const Run huge_seed = runCli("run " + kExample + " --seed 18446744073709551616");
+  CHECK(huge_seed.exit_code == 2);
+  CHECK(huge_seed.err == "rmpkit run: error: --seed: expected a whole number from 0 to 18446744073709551615; got "
+                         "'18446744073709551616'\n");
+}
+
+TEST_CASE("an output directory that cannot be one is an argument error naming the option", "[cli][run]") {
+  const std::string file = rmpkit::test::scratchPath("rmpkit_out_is_a_file.txt");
+  std::ofstream(file) << "not a directory\n";
+  const Run in_place = runCli("run " + kExample + " --out " + file + " --quiet");
+  CHECK(in_place.exit_code == 2);
+  CHECK(in_place.err == "rmpkit run: error: --out: '" + file + "' cannot be an output directory: '" + file +
+                            "' is a file, not a directory\n");
+  const Run below = runCli("study " + rmpkit::test::sourcePath("tests/studies/small_study.yaml") + " --out " + file +
+                           "/study");
+  CHECK(below.exit_code == 2);
+  CHECK_THAT(below.err, Catch::StartsWith("rmpkit study: error: --out: '" + file + "/study' cannot be an output "
+                                          "directory: '" + file + "' is a file, not a directory\n"));
+  std::filesystem::remove(file);
+}
+
+TEST_CASE("the wrong file as a configuration: one short message, quoting an excerpt, and a size limit", "[cli]") {
+  // A log.csv-like file of one long line: the message quotes its first 60 characters and its length.
+  const std::string csv = rmpkit::test::scratchPath("rmpkit_wrong_file.csv");
+  std::string line = "t";
+  for (int i = 0; i < 500; ++i) line += ",q/panda_joint" + std::to_string(i);
+  std::ofstream(csv) << line << "\n";
+  const Run wrong = runCli("check " + csv);
+  CHECK(wrong.exit_code == 2);
+  CHECK(wrong.err == csv + ":1:1: error: the file must be a mapping with 'robot', 'tree' and 'simulation'; got '" +
+                         line.substr(0, 60) + "\u2026' (" + std::to_string(line.size()) + " characters)\n1 error\n");
+  // Over 1 MiB it is refused before it is read (yaml-cpp would take seconds and gigabytes on a long list).
+  const std::string big = rmpkit::test::scratchPath("rmpkit_big_config.yaml");
+  {
+    std::ofstream out(big);
+    out << "robot: {urdf: x}\nlist: [0";
+    for (int i = 0; i < 600000; ++i) out << ",0";
+    out << "]\n";
+  }
+  const auto size = std::filesystem::file_size(big);
+  const Run huge = runCli("check " + big);
+  CHECK(huge.exit_code == 2);
+  CHECK(huge.err == big + ": error: the file holds " + std::to_string(size) + " bytes; a configuration is at most "
+                        "1048576 bytes (1 MiB): is it the right file?\n1 error\n");
+  std::filesystem::remove(csv);
+  std::filesystem::remove(big);
+}
+
+TEST_CASE("a broken library on RMPKIT_PLUGIN_PATH is a warning naming it, and everything else still works", "[cli][plugins]") {
+  const auto folder = std::filesystem::path(rmpkit::test::scratchPath("rmpkit_broken_path"));
+  std::filesystem::create_directories(folder);
+  std::filesystem::copy_file(std::string(RMPKIT_TEST_PLUGIN_DIR) + "/rmpkit_malformed_schema.so",
+                             folder / "rmpkit_malformed_schema.so", std::filesystem::copy_options::overwrite_existing);
+  setenv("RMPKIT_PLUGIN_PATH", folder.c_str(), 1);
+  const Run check = runCli("check " + kExample);
+  const Run plugins = runCli("plugins");
+  unsetenv("RMPKIT_PLUGIN_PATH");
+  const std::string problem = (folder / "rmpkit_malformed_schema.so").string() + ": error: plugin 'rmp/twice_declared': "
+                              "its parameter schema is malformed: parameter 'eta' is declared twice in one schema (from "
+                              "RMPKIT_PLUGIN_PATH)";
+  CHECK(check.exit_code == 0);
+  CHECK(check.out == "ok\n");
+  CHECK(check.err == "rmpkit: warning: skipped a plugin library that does not load (its plugins are not available): " +
+                         problem + "\n");
+  CHECK(plugins.exit_code == 2);  // rmpkit plugins is where plugin problems are looked at: it lists them and fails
+  CHECK_THAT(plugins.out, Catch::Contains("rmp/damping"));
+  CHECK_THAT(plugins.err, Catch::Contains(problem));
+  std::filesystem::remove_all(folder);
 }
 
 TEST_CASE("rmpkit plugins lists ids with kind, library and schema", "[cli][plugins]") {

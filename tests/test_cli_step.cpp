@@ -170,7 +170,7 @@ TEST_CASE("rmpkit step refuses bad arguments by message with exit code 2", "[cli
       {kReach + " --frobnicate", "rmpkit step: error: unknown option '--frobnicate'\n"},
       {kReach + " --quiet", "rmpkit step: error: unknown option '--quiet'\n"},
       {kReach + " --out x", "rmpkit step: error: unknown option '--out'\n"},
-      {kReach + " --seed -3", "rmpkit step: error: --seed: '-3' is not a non-negative integer\n"},
+      {kReach + " --seed -3", "rmpkit step: error: --seed: expected a whole number from 0 to 18446744073709551615; got '-3'\n"},
   };
   for (const auto& c : cases) {
     INFO("rmpkit step " << c.arguments);

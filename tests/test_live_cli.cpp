@@ -59,7 +59,7 @@ TEST_CASE("rmpkit live: argument problems exit 2 with a message", "[cli][live]")
   auto run = [&](const std::string& args) { return runCli("live " + args); };
   CHECK(run("").exit_code == 2);
   CHECK_THAT(run("").err, Catch::StartsWith("rmpkit live: error: missing configuration file\nusage: rmpkit live FILE"));
-  CHECK_THAT(run(config + " --rate 0").err, Catch::Contains("--rate: '0' is not a number in [1.000000, 20000.000000]"));
+  CHECK_THAT(run(config + " --rate 0").err, Catch::Contains("--rate: expected a number from 1 to 20000; got '0'"));
   CHECK_THAT(run(config + " --input joystick").err,
              Catch::Contains("--input: 'joystick' is not a device; expected keyboard, gamepad or browser"));
   CHECK_THAT(run(config + " --input browser").err,
@@ -76,7 +76,7 @@ TEST_CASE("rmpkit live: argument problems exit 2 with a message", "[cli][live]")
                             rmpkit::test::scratchPath("live_not_here"));
   CHECK(not_here.exit_code == 2);
   CHECK_THAT(not_here.err, Catch::Contains("--serve: error: cannot listen on 10.255.255.1:0: "));
-  CHECK_THAT(run(config + " --display-rate 0").err, Catch::Contains("--display-rate: '0' is not a number in [1.000000, 240.000000]"));
+  CHECK_THAT(run(config + " --display-rate 0").err, Catch::Contains("--display-rate: expected a number from 1 to 240; got '0'"));
   CHECK_THAT(run(config + " --safe stop").err, Catch::Contains("--safe: 'stop' is not a safe behaviour; expected missions_off or brake"));
   CHECK_THAT(run(config + " --frobnicate 1").err, Catch::Contains("unknown option '--frobnicate'"));
   CHECK_THAT(run(config + " --duration").err, Catch::Contains("--duration needs a value"));

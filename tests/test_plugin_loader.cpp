@@ -54,13 +54,9 @@ TEST_CASE("RMPKIT_PLUGIN_PATH adds directories", "[plugins]") {
                              std::filesystem::copy_options::overwrite_existing);
   setenv("RMPKIT_PLUGIN_PATH", ("/nonexistent/rmpkit:" + folder.string()).c_str(), 1);
   PluginRegistry registry;
-  try {
-    registry.loadDefaults();
-    FAIL("a missing RMPKIT_PLUGIN_PATH directory must be an error");
-  } catch (const PluginLoadError& error) {
-    CHECK(std::string(error.what()) ==
-          "/nonexistent/rmpkit: error: plugin directory does not exist (from RMPKIT_PLUGIN_PATH)");
-  }
+  registry.loadDefaults();  // a missing directory is reported, and the others still load
+  CHECK(registry.loadProblems() ==
+        std::vector<std::string>{"/nonexistent/rmpkit: error: plugin directory does not exist (from RMPKIT_PLUGIN_PATH)"});
   CHECK(registry.find("test/switch_weights") != nullptr);  // the good directory still loaded
   CHECK(registry.find("rmp/damping") != nullptr);
   unsetenv("RMPKIT_PLUGIN_PATH");
@@ -136,6 +132,43 @@ TEST_CASE("every in-tree and test plugin's id fits its kind", "[plugins]") {
                                                                          PluginKind::Adapter, PluginKind::InputSource}
                                               : std::vector<PluginKind>{kind}));
   }
+}
+
+TEST_CASE("a library whose schema is malformed is refused by file and plugin, and the others still load", "[plugins]") {
+  const std::string path = testPlugin("malformed_schema");
+  PluginRegistry registry;
+  CHECK(loadError(registry, path) == path + ": error: plugin 'rmp/twice_declared': its parameter schema is malformed: "
+                                            "parameter 'eta' is declared twice in one schema");
+  CHECK(registry.find("rmp/twice_declared") == nullptr);
+  // On RMPKIT_PLUGIN_PATH it is skipped with that reason; every other plugin loads, and its id's notes say why.
+  const auto folder = std::filesystem::temp_directory_path() / ("rmpkit_malformed_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  std::filesystem::copy_file(path, folder / "rmpkit_malformed_schema.so", std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(testPlugin("test_kinds"), folder / "rmpkit_test_kinds.so",
+                             std::filesystem::copy_options::overwrite_existing);
+  setenv("RMPKIT_PLUGIN_PATH", folder.string().c_str(), 1);
+  PluginRegistry defaults;
+  defaults.loadDefaults();
+  unsetenv("RMPKIT_PLUGIN_PATH");
+  const std::string copy = (folder / "rmpkit_malformed_schema.so").string();
+  const std::string problem = copy + ": error: plugin 'rmp/twice_declared': its parameter schema is malformed: "
+                                     "parameter 'eta' is declared twice in one schema (from RMPKIT_PLUGIN_PATH)";
+  CHECK(defaults.loadProblems() == std::vector<std::string>{problem});
+  CHECK(defaults.find("rmp/damping") != nullptr);
+  CHECK(defaults.find("test/nan_after") != nullptr);
+  CHECK(defaults.unknownIdNotes("rmp/twice_declared").back() == "skipped, so its plugins are missing: " + problem);
+  std::filesystem::remove_all(folder);
+}
+
+TEST_CASE("a plugin constructor that throws a non-std::exception gives an error naming the plugin", "[plugins]") {
+  PluginRegistry registry;
+  registry.loadLibrary(testPlugin("test_kinds"));
+  const Parameters none = parseParameters("{}", registry.find("test/constructor_throws_int")->schema, "p.yaml");
+  const ParentSpace space{3, 3, false, nullptr};
+  REQUIRE_THROWS_WITH(registry.createLeaf("test/constructor_throws_int", PluginContext{none, space, nullptr, "/tree/x", 0}),
+                      registry.find("test/constructor_throws_int")->library_path +
+                          ": error: plugin 'test/constructor_throws_int': its constructor threw a value that is not a "
+                          "std::exception");
 }
 
 TEST_CASE("a duplicate id names both libraries", "[plugins]") {
@@ -238,14 +271,18 @@ TEST_CASE("the registry records where it searched, and says so for an unknown id
   loadError(registry, "/nonexistent/rmpkit_x.so");  // a failed search is still a place searched
   setenv("RMPKIT_PLUGIN_PATH", "/nonexistent/a", 1);
   PluginRegistry with_path;
-  CHECK_THROWS_AS(with_path.loadDefaults(), PluginLoadError);
+  with_path.loadDefaults();
+  CHECK(with_path.loadProblems().size() == 1);
   unsetenv("RMPKIT_PLUGIN_PATH");
   CHECK(registry.unknownIdNotes("rmp/x").back() ==
         "searched: rmpkit's plugin folder (rmpkit/plugins beside librmpkit); RMPKIT_PLUGIN_PATH: not set; 'plugins:' "
         "list: " RMPKIT_TEST_PLUGIN_DIR ", /nonexistent/rmpkit_x.so");
-  CHECK(with_path.unknownIdNotes("rmp/x").back() ==
-        "searched: rmpkit's plugin folder (rmpkit/plugins beside librmpkit); RMPKIT_PLUGIN_PATH: /nonexistent/a; no "
-        "'plugins:' list");
+  const auto notes = with_path.unknownIdNotes("rmp/x");
+  REQUIRE(notes.size() == 3);  // the two ways, where it looked, and the library (here: folder) skipped
+  CHECK(notes[1] == "searched: rmpkit's plugin folder (rmpkit/plugins beside librmpkit); RMPKIT_PLUGIN_PATH: "
+                    "/nonexistent/a; no 'plugins:' list");
+  CHECK(notes[2] == "skipped, so its plugins are missing: /nonexistent/a: error: plugin directory does not exist "
+                    "(from RMPKIT_PLUGIN_PATH)");
 }
 
 TEST_CASE("an unknown id in a tree node is matched against its prefix's kind only", "[plugins][config]") {

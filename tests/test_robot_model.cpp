@@ -187,8 +187,9 @@ TEST_CASE("a zero joint axis and unsupported mimic joints are refused", "[robot]
 
 TEST_CASE("urdfdom's own complaint is captured into the message, not printed", "[robot][errors]") {
   // Passes our checks but not urdfdom's: an origin with two numbers.
-  const std::string xml = robotWith(std::string(kTwoLinks) + R"(  <joint name="j" type="fixed">
-    <parent link="base"/><child link="arm"/><origin xyz="0 1"/>
+  const std::string xml = robotWith(std::string(kTwoLinks) + R"(  <joint name="j" type="revolute">
+    <parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="lots" velocity="1"/>
   </joint>
 )");
   std::string message;

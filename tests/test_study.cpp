@@ -95,6 +95,31 @@ TEST_CASE("a study file's problems are all reported, in file order, with their p
   CHECK_THROWS_WITH(loadStudy("/nonexistent/study.yaml"), Catch::Contains("cannot read the study: the file does not exist"));
 }
 
+TEST_CASE("a study's variants that cannot be studied are found before any run, each at its line in the study file",
+          "[study]") {
+  const std::string file = test::sourcePath("tests/studies/bad_variant_study.yaml");
+  const StudySpec spec = loadStudy(file);
+  StudyOptions options;
+  options.out_dir = test::scratchPath("rmpkit_bad_variants");
+  std::vector<Diagnostic> diagnostics;
+  try {
+    runStudy(spec, options);
+  } catch (const ConfigError& error) {
+    diagnostics = error.diagnostics();
+  }
+  REQUIRE(diagnostics.size() == 2);
+  // A bad set: entry is reported where it is written (line 5, its column), not as a command-line --set.
+  CHECK(diagnostics[0].location == file + ":5:122");
+  CHECK(diagnostics[0].message == "there is no node 'nonexistent' under '/tree'");
+  CHECK(diagnostics[0].notes.back() == "in the set: entry 'tree.nonexistent.params.k=1' of the variant 'ours' "
+                                       "(free_flyer) at " + file + ":5:7, applied to " + spec.variants[0].config);
+  // A variant without an input source that measures transitions would run and then have no rows.
+  CHECK(diagnostics[1].location == file + ":6:7");
+  CHECK(diagnostics[1].message == "variant 'plain' (panda): its configuration has no input source; a study needs one "
+                                  "that measures transitions, such as input/simulated_operator");
+  CHECK_FALSE(std::filesystem::exists(options.out_dir + "/runs"));  // nothing ran
+}
+
 TEST_CASE("a study gives the same rows with one job or two, and its shards merge into the whole", "[study]") {
   const StudySpec spec = loadStudy(test::sourcePath("tests/studies/small_study.yaml"));
   REQUIRE(spec.variants.size() == 2);
@@ -369,9 +394,9 @@ TEST_CASE("rmpkit study --slurm writes the job scripts docs/cluster.md shows, an
       {"--submit", "--submit applies only with --slurm"},
       {"--slurm --shard 1/2", "--slurm runs every shard as an array task; it takes no --shard"},
       {"--slurm --jobs 2", "--slurm: each array task runs --cpus runs at a time; it takes no --jobs"},
-      {"--slurm --array-size 0", "--array-size expects a whole number >= 1; got '0'"},
+      {"--slurm --array-size 0", "--array-size: expected a whole number from 1 to 100000; got '0'"},
       {"--slurm --array-size 5", "--array-size 5 is more than the study's 4 runs; give at most 4"},
-      {"--slurm --cpus two", "--cpus expects a whole number >= 1; got 'two'"},
+      {"--slurm --cpus two", "--cpus: expected a whole number from 1 to 4096; got 'two'"},
       {"--slurm --time 1:00:00:00", "--time expects a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or "
                                     "D-HH:MM:SS); got '1:00:00:00'"},
       {"--slurm --time 2h", "--time expects a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or "

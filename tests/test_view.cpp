@@ -129,7 +129,7 @@ TEST_CASE("rmpkit view: a run's page holds its scene and the logged columns the 
     CHECK_THAT(empty.err, Catch::Contains("holds neither a run (scene.json, log.csv) nor a study (runs/)"));
     const test::CliRun seed = test::runCli("view " + dir + " --seed x");
     CHECK(seed.exit_code == 2);
-    CHECK_THAT(seed.err, Catch::Contains("--seed: 'x' is not a whole number in [0, 9007199254740992]"));
+    CHECK_THAT(seed.err, Catch::Contains("--seed: expected a whole number from 0 to 18446744073709551615; got 'x'"));
   }
 }
 

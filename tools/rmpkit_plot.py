@@ -64,22 +64,35 @@ def coordinate(summary, path, index):
     return f"{short(path)} {names[index]}", f"{short(path)} {names[index]}"
 
 
+TEXT_COLUMN_PREFIXES = ("status/",)  # log.csv's only columns of words (docs/config.md); every other is numbers
+
+
+def excerpt(text):
+    """A cell as a message quotes it: whole when short, else its start and its length."""
+    return repr(text) if len(text) <= 40 else repr(text[:30] + "…") + f" ({len(text)} characters)"
+
+
 def read_log(path):
-    """log.csv as {column: numpy array}; text columns (status/) are left out."""
+    """log.csv as {column: numpy array}; the text columns (status/) are left out. A row of the wrong length or a
+    cell that is not a number is an error at its line: a log that cannot be read whole is not drawn in part."""
     with open(path, newline="") as file:
         rows = list(csv.reader(file))
     if not rows or not rows[0] or rows[0][0] != "t":
         raise BadInput(f"{path}: not an rmpkit log (the header does not start with 't')")
-    header, body = rows[0], [r for r in rows[1:] if len(r) == len(rows[0])]
+    header, body = rows[0], rows[1:]
     if not body:
-        raise BadInput(f"{path}: the log has no rows")
-    columns = {}
-    for index, name in enumerate(header):
-        try:
-            columns[name] = np.array([float(r[index]) for r in body])
-        except ValueError:
-            pass
-    return columns
+        raise BadInput(f"{path}:2: the log has no rows")
+    numeric = [i for i, name in enumerate(header) if not name.startswith(TEXT_COLUMN_PREFIXES)]
+    values = np.empty((len(body), len(numeric)))
+    for line, row in enumerate(body, start=2):
+        if len(row) != len(header):
+            raise BadInput(f"{path}:{line}: {len(row)} cells where the header has {len(header)} (a cut or edited log?)")
+        for k, index in enumerate(numeric):
+            try:
+                values[line - 2, k] = float(row[index])
+            except ValueError:
+                raise BadInput(f"{path}:{line}: column '{header[index]}': {excerpt(row[index])} is not a number")
+    return {header[index]: values[:, k] for k, index in enumerate(numeric)}
 
 
 def read_json(path):
@@ -405,6 +418,9 @@ def plot_run(run_dir, out_dir):
     written = []
     for plot in (plot_joints, plot_errors, plot_adaptation, plot_chart, plot_clearance):
         plot(log, summary, out_dir, written)
+    if not written:
+        raise BadInput(f"{log_path}: none of its columns is one rmpkit plot draws (q/, error/, weight/, u_H/, "
+                       "min_clearance_m, ...); nothing written")
     return written
 
 

@@ -5,6 +5,10 @@
 #include <string>
 #include <vector>
 
+namespace rmpkit {
+class PluginRegistry;
+}
+
 namespace rmpkit::cli {
 
 /// Exit codes of every subcommand: success, internal failure, bad input.
@@ -65,8 +69,24 @@ int runPlotCommand(const std::vector<std::string>& args);
 /// against the installed rmpkit, passes its tests and runs as created.
 int runNewPluginCommand(const std::vector<std::string>& args);
 
+/// Prints to stderr, once per process and problem, each plugin library the registry skipped (loadProblems()).
+void warnSkippedPlugins(const PluginRegistry& registry);
+
 /// Parses "v1,v2,..." (decimal numbers, spaces around entries allowed) into finite numbers; throws UsageError naming
 /// the option on an empty entry, any other text, NaN, Inf or a value out of the double range.
 std::vector<double> parseNumberList(const std::string& option, const std::string& text);
+/// A whole number in [low, high] written in decimal digits only (no sign, no spaces); throws UsageError naming the
+/// option, the range and what was given (then usage, if not empty) for anything else, also past 2^64 − 1.
+unsigned long long parseWholeNumber(const std::string& option, const std::string& text, unsigned long long low,
+                                    unsigned long long high, const std::string& usage = "");
+/// A finite decimal number in [low, high] (the whole text); throws UsageError as parseWholeNumber does.
+double parseRealNumber(const std::string& option, const std::string& text, double low, double high,
+                       const std::string& usage = "");
+/// Creates dir (and its parents) for a command's outputs; throws UsageError naming the option, the directory and
+/// why when it cannot be one (a file in its place or above it, no permission): an argument problem, exit 2.
+void prepareOutputDirectory(const std::string& option, const std::string& dir);
+
+/// The largest seed: a seed is any 64-bit unsigned number.
+constexpr unsigned long long kMaxSeed = ~0ULL;
 
 }  // namespace rmpkit::cli

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <unistd.h>
 
 #include "cli.hpp"
@@ -24,15 +25,6 @@ struct ConfigArguments {
   bool json = false;
 };
 
-/// The value of --seed: a non-negative integer.
-unsigned long long parseSeed(const std::string& text) {
-  char* end = nullptr;
-  const unsigned long long seed = std::strtoull(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || text[0] == '-')
-    throw UsageError("--seed: '" + text + "' is not a non-negative integer");
-  return seed;
-}
-
 ConfigArguments parseArguments(const std::vector<std::string>& args, const std::string& usage, bool allow_out,
                                bool allow_run_flags) {
   ConfigArguments parsed;
@@ -47,7 +39,7 @@ ConfigArguments parseArguments(const std::vector<std::string>& args, const std::
     } else if (arg.rfind("--set=", 0) == 0) {
       parsed.load.overrides.push_back(arg.substr(6));
     } else if (arg == "--seed" && allow_run_flags) {
-      parsed.load.seed = parseSeed(value());
+      parsed.load.seed = parseWholeNumber("--seed", value(), 0, kMaxSeed);
     } else if (arg == "--out" && allow_out) {
       parsed.out_dir = value();
     } else if (arg == "--quiet" && allow_run_flags) {
@@ -74,7 +66,9 @@ void printDiagnostics(const ConfigError& error) {
 /// The one configuration of a describe or run command, or nothing after printing its errors.
 std::optional<Configuration> loadOrReport(const ConfigArguments& parsed) {
   try {
-    return loadConfiguration(parsed.files[0], parsed.load);
+    Configuration configuration = loadConfiguration(parsed.files[0], parsed.load);
+    warnSkippedPlugins(*configuration.registry);
+    return configuration;
   } catch (const ConfigError& error) {
     printDiagnostics(error);
     return std::nullopt;
@@ -89,13 +83,21 @@ std::string numberText(double value) {
 
 }  // namespace
 
+void warnSkippedPlugins(const PluginRegistry& registry) {
+  static std::set<std::string> warned;
+  for (const auto& problem : registry.loadProblems())
+    if (warned.insert(problem).second)
+      std::cerr << "rmpkit: warning: skipped a plugin library that does not load (its plugins are not available): "
+                << problem << "\n";
+}
+
 int runCheckCommand(const std::vector<std::string>& args) {
   const std::string usage = "usage: rmpkit check FILE... [--set PATH=VALUE]...\n";
   const ConfigArguments parsed = parseArguments(args, usage, false, false);
   bool all_ok = true;
   for (const auto& file : parsed.files) {
     try {
-      loadConfiguration(file, parsed.load);
+      warnSkippedPlugins(*loadConfiguration(file, parsed.load).registry);
       std::cout << (parsed.files.size() > 1 ? file + ": ok" : std::string("ok")) << "\n";
     } catch (const ConfigError& error) {
       printDiagnostics(error);
@@ -166,6 +168,7 @@ int runRunCommand(const std::vector<std::string>& args) {
   options.out_dir = parsed.out_dir.empty()
                         ? "out/" + std::filesystem::path(parsed.files[0]).stem().string()
                         : parsed.out_dir;
+  prepareOutputDirectory("--out", options.out_dir);
   const bool terminal = isatty(STDERR_FILENO) != 0;
   if (!parsed.quiet && terminal) {
     options.progress = [&](double fraction, double t) {
@@ -383,12 +386,8 @@ int runPluginsCommand(const std::vector<std::string>& args) {
       return kExitOk;
     } else throw UsageError("unknown argument '" + args[i] + "'\n" + usage);
   }
-  std::vector<std::string> problems;
-  try {
-    registry.loadDefaults();
-  } catch (const PluginLoadError& error) {
-    problems = error.problems();
-  }
+  registry.loadDefaults();
+  std::vector<std::string> problems = registry.loadProblems();
   for (const auto& directory : extra) {
     try {
       std::error_code error;
@@ -400,6 +399,7 @@ int runPluginsCommand(const std::vector<std::string>& args) {
   }
   for (const auto& problem : problems) std::cerr << problem << "\n";
   if (!markdown_dir.empty()) {
+    prepareOutputDirectory("--markdown", markdown_dir);
     writeMarkdown(registry, markdown_dir);
     std::cout << "wrote " << registry.ids().size() + 1 << " pages to " << markdown_dir << "\n";
   } else if (json) {

@@ -77,19 +77,7 @@ view::WebServerOptions serveArgument(const std::string& text) {
 }
 
 double numberArgument(const std::string& option, const std::string& text, double low, double high) {
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !(value >= low && value <= high))
-    throw UsageError(option + ": '" + text + "' is not a number in [" + std::to_string(low) + ", " +
-                     std::to_string(high) + "]\n" + kLiveUsage);
-  return value;
-}
-
-long long integerArgument(const std::string& option, const std::string& text, long long low, long long high) {
-  const double value = numberArgument(option, text, static_cast<double>(low), static_cast<double>(high));
-  if (value != static_cast<double>(static_cast<long long>(value)))
-    throw UsageError(option + ": '" + text + "' is not a whole number\n" + kLiveUsage);
-  return static_cast<long long>(value);
+  return parseRealNumber(option, text, low, high, kLiveUsage);
 }
 
 /// Applies one option that takes a value; false if arg is none of them.
@@ -99,10 +87,10 @@ bool valueOption(LiveArguments& parsed, const std::string& arg, const std::strin
   else if (arg == "--out") parsed.out_dir = value;
   else if (arg == "--rate") parsed.rate = numberArgument(arg, value, 1.0, 20000.0);
   else if (arg == "--duration") o.duration = numberArgument(arg, value, 0.0, 1e7);
-  else if (arg == "--seed") parsed.seed = static_cast<unsigned long long>(integerArgument(arg, value, 0, 1LL << 53));
+  else if (arg == "--seed") parsed.seed = parseWholeNumber(arg, value, 0, kMaxSeed, kLiveUsage);
   else if (arg == "--brake-time") o.brake_time = numberArgument(arg, value, 1e-3, 100.0);
-  else if (arg == "--max-overruns") o.max_overruns = integerArgument(arg, value, 0, 1LL << 40);
-  else if (arg == "--priority") o.priority = static_cast<int>(integerArgument(arg, value, 1, 99));
+  else if (arg == "--max-overruns") o.max_overruns = static_cast<long long>(parseWholeNumber(arg, value, 0, 1ULL << 40, kLiveUsage));
+  else if (arg == "--priority") o.priority = static_cast<int>(parseWholeNumber(arg, value, 1, 99, kLiveUsage));
   else if (arg == "--serve") parsed.serve = serveArgument(value);
   else if (arg == "--display-rate") parsed.display_rate = numberArgument(arg, value, 1.0, 240.0);
   else if (arg == "--input") {
@@ -247,9 +235,11 @@ int runLiveCommand(const std::vector<std::string>& args) {
     return kExitBadInput;
   }
   const Configuration& config = *loaded;
+  warnSkippedPlugins(*config.registry);
   const std::string out_dir = parsed.out_dir.empty()
                                   ? "out/" + std::filesystem::path(parsed.file).stem().string() + "_live"
                                   : parsed.out_dir;
+  prepareOutputDirectory("--out", out_dir);
   live::LiveOptions& options = parsed.options;
   options.out_dir = out_dir;
   options.stop = &g_stop;

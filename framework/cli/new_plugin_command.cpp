@@ -79,10 +79,7 @@ const templates::Kind& kindNamed(const std::string& word) {
 /// Throws UsageError if a loaded plugin already has the id (a broken library elsewhere does not stop a new plugin).
 void checkIdIsFree(const std::string& id) {
   PluginRegistry registry;
-  try {
-    registry.loadDefaults();
-  } catch (const PluginLoadError&) {
-  }
+  registry.loadDefaults();
   if (const RegisteredPlugin* taken = registry.find(id))
     throw UsageError("the plugin id '" + id + "' is already registered (" + taken->library_path +
                      "); choose another name");

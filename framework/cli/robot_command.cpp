@@ -122,30 +122,6 @@ void printFrame(const RobotModel& model, const Kinematics& kinematics, int link,
 
 }  // namespace
 
-std::vector<double> parseNumberList(const std::string& option, const std::string& text) {
-  if (text.find_first_not_of(" \t") == std::string::npos)
-    throw UsageError(option + ": expected comma-separated numbers, got '" + text + "'");
-  std::vector<double> values;
-  std::size_t begin = 0;
-  for (;;) {
-    const std::size_t comma = std::min(text.find(',', begin), text.size());
-    std::size_t first = begin, last = comma;  // the entry without surrounding spaces
-    while (first < last && std::isspace(static_cast<unsigned char>(text[first]))) ++first;
-    while (last > first && std::isspace(static_cast<unsigned char>(text[last - 1]))) --last;
-    const std::string item = text.substr(first, last - first);
-    const char* start = item.c_str() + (item.size() > 1 && item[0] == '+' && item[1] != '-' ? 1 : 0);
-    double value = 0.0;
-    const auto [end, error] = std::from_chars(start, item.c_str() + item.size(), value, std::chars_format::general);
-    if (item.empty() || error != std::errc() || end != item.c_str() + item.size() || !std::isfinite(value))
-      throw UsageError(option + ": " + (item.empty() ? "an empty entry" : "'" + item + "'") +
-                       " is not a finite number (in '" + text + "')");
-    values.push_back(value);
-    if (comma == text.size()) break;
-    begin = comma + 1;
-  }
-  return values;
-}
-
 int runRobotCommand(const std::vector<std::string>& args) {
   std::optional<std::string> urdf, frame, q_text, qd_text;
   bool json = false, floating_base = false;

@@ -20,17 +20,10 @@ constexpr const char* kStudyUsage =
     "[--seeds N]\n"
     "       rmpkit merge CSV_OR_DIR... [--out DIR]";
 
-int parseCount(const std::string& option, const std::string& text, int lowest) {
-  std::size_t used = 0;
-  int value = 0;
-  try {
-    value = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || value < lowest)
-    throw UsageError(option + " expects a whole number >= " + std::to_string(lowest) + "; got '" + text + "'\n" + kStudyUsage);
-  return value;
+/// A count option of rmpkit study: a whole number from lowest to highest.
+int parseCount(const std::string& option, const std::string& text, int lowest, int highest) {
+  return static_cast<int>(parseWholeNumber(option, text, static_cast<unsigned long long>(lowest),
+                                           static_cast<unsigned long long>(highest), kStudyUsage));
 }
 
 /// Slurm's time limits: minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS (each part digits).
@@ -153,9 +146,9 @@ struct StudyArguments {
 bool slurmOption(StudyArguments& a, const std::string& arg, const std::function<std::string()>& value) {
   SlurmStudyRequest& request = a.request;
   if (arg == "--array-size") {
-    request.array_size = parseCount("--array-size", value(), 1);
+    request.array_size = parseCount("--array-size", value(), 1, 100000);
   } else if (arg == "--cpus") {
-    request.cpus = parseCount("--cpus", value(), 1);
+    request.cpus = parseCount("--cpus", value(), 1, 4096);
   } else if (arg == "--partition") {
     request.partition = value();
     if (request.partition.empty() ||
@@ -181,8 +174,8 @@ bool slurmOption(StudyArguments& a, const std::string& arg, const std::function<
 void shardOption(StudyArguments& a, const std::string& text) {
   const std::size_t slash = text.find('/');
   if (slash == std::string::npos) throw UsageError("--shard expects I/N (e.g. 2/8); got '" + text + "'\n" + kStudyUsage);
-  a.options.shard_index = parseCount("--shard", text.substr(0, slash), 1);
-  a.options.shard_count = parseCount("--shard", text.substr(slash + 1), 1);
+  a.options.shard_index = parseCount("--shard", text.substr(0, slash), 1, 1000000);
+  a.options.shard_count = parseCount("--shard", text.substr(slash + 1), 1, 1000000);
   if (a.options.shard_index > a.options.shard_count)
     throw UsageError("--shard I/N needs I <= N; got '" + text + "'\n" + kStudyUsage);
   a.shard_given = true;
@@ -200,13 +193,13 @@ StudyArguments parseStudyArguments(const std::vector<std::string>& args) {
     if (arg == "--out") {
       a.out_dir = value();
     } else if (arg == "--jobs") {
-      a.options.jobs = parseCount("--jobs", value(), 1);
+      a.options.jobs = parseCount("--jobs", value(), 1, 4096);
       a.jobs_given = true;
     } else if (arg == "--slurm") {
       a.slurm = true;
     } else if (slurmOption(a, arg, value)) {
     } else if (arg == "--seeds") {
-      a.seeds = parseCount("--seeds", value(), 1);
+      a.seeds = parseCount("--seeds", value(), 1, 100000);
     } else if (arg == "--shard") {
       shardOption(a, value());
     } else if (!arg.empty() && arg[0] == '-') {
@@ -264,6 +257,7 @@ int runStudyCommand(const std::vector<std::string>& args) {
     for (int s = 1; s <= a.seeds; ++s) spec.seeds.push_back(static_cast<unsigned long long>(s));
   }
   const std::string rerun_options = a.seeds > 0 ? "--seeds " + std::to_string(a.seeds) : "";
+  prepareOutputDirectory("--out", a.out_dir);
   if (a.slurm) return slurmStudy(a, spec, rerun_options);
   StudyOptions& options = a.options;
   const std::string csv = shardCsvName(options.shard_index, options.shard_count, a.shard_given);
@@ -274,6 +268,7 @@ int runStudyCommand(const std::vector<std::string>& args) {
   }
   options.out_dir = a.out_dir;
   options.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  options.warn = [](const std::string& line) { std::cerr << "rmpkit study: warning: " << line << "\n"; };
   StudyTable rows;
   try {
     rows = runStudy(spec, options);
@@ -342,6 +337,7 @@ int runMergeCommand(const std::vector<std::string>& args) {
   std::stable_sort(rows.rows.begin(), rows.rows.end(), [](const StudyRow& a, const StudyRow& b) { return a.run < b.run; });
   if (out_dir.empty()) out_dir = std::filesystem::is_directory(inputs[0]) ? inputs[0] : std::filesystem::path(inputs[0]).parent_path().string();
   if (out_dir.empty()) out_dir = ".";
+  prepareOutputDirectory("--out", out_dir);
   writeOutputs(out_dir, "study.csv", rows);
   return kExitOk;
 }

@@ -33,18 +33,6 @@ struct ViewArguments {
   bool quiet = false;
 };
 
-unsigned long long wholeNumber(const std::string& option, const std::string& text, unsigned long long low,
-                               unsigned long long high) {
-  if (text.empty() || text.size() > 19 || text.find_first_not_of("0123456789") != std::string::npos)
-    throw UsageError(option + ": '" + text + "' is not a whole number in [" + std::to_string(low) + ", " +
-                     std::to_string(high) + "]\n" + kViewUsage);
-  const unsigned long long value = std::stoull(text);
-  if (value < low || value > high)
-    throw UsageError(option + ": " + text + " is outside [" + std::to_string(low) + ", " + std::to_string(high) + "]\n" +
-                     kViewUsage);
-  return value;
-}
-
 ViewArguments parseViewArguments(const std::vector<std::string>& args) {
   ViewArguments parsed;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -57,8 +45,8 @@ ViewArguments parseViewArguments(const std::vector<std::string>& args) {
     } else if (arg == "--seed" || arg == "--max-rows") {
       if (i + 1 >= args.size()) throw UsageError(arg + " needs a value\n" + kViewUsage);
       const std::string& value = args[++i];
-      if (arg == "--seed") parsed.seed = wholeNumber(arg, value, 0, 9007199254740992ULL);
-      else parsed.max_rows = static_cast<std::size_t>(wholeNumber(arg, value, 2, 10000000));
+      if (arg == "--seed") parsed.seed = parseWholeNumber(arg, value, 0, kMaxSeed, kViewUsage);
+      else parsed.max_rows = static_cast<std::size_t>(parseWholeNumber(arg, value, 2, 10000000, kViewUsage));
     } else if (!arg.empty() && arg[0] == '-') {
       throw UsageError("unknown option '" + arg + "'\n" + kViewUsage);
     } else {

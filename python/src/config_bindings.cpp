@@ -17,31 +17,23 @@ namespace {
 
 using ConfigurationPtr = std::shared_ptr<Configuration>;
 
-LoadOptions loadOptions(const std::vector<std::string>& overrides, std::optional<unsigned long long> seed,
-                        const std::string& source) {
+LoadOptions loadOptions(const std::vector<std::string>& overrides, std::optional<unsigned long long> seed) {
   LoadOptions options;
   options.overrides = overrides;
   options.seed = seed;
-  try {
-    options.registry = freshRegistry();  // the default plugins and the Python ones registered so far
-  } catch (const PluginLoadError& problem) {
-    std::vector<Diagnostic> diagnostics;
-    for (const auto& line : problem.problems())
-      diagnostics.push_back(Diagnostic{source, "", "", "while loading the default plugins: " + line, {}});
-    throw ConfigError(diagnostics);
-  }
+  options.registry = freshRegistry();  // the default plugins and the Python ones registered so far
   return options;
 }
 
 ConfigurationPtr load(const std::string& path, const std::vector<std::string>& overrides,
                       std::optional<unsigned long long> seed) {
-  return std::make_shared<Configuration>(loadConfiguration(path, loadOptions(overrides, seed, path)));
+  return std::make_shared<Configuration>(loadConfiguration(path, loadOptions(overrides, seed)));
 }
 
 ConfigurationPtr loadString(const std::string& text, const std::string& source_name, const std::string& base_dir,
                             const std::vector<std::string>& overrides, std::optional<unsigned long long> seed) {
   return std::make_shared<Configuration>(
-      loadConfigurationFromString(text, source_name, base_dir, loadOptions(overrides, seed, source_name)));
+      loadConfigurationFromString(text, source_name, base_dir, loadOptions(overrides, seed)));
 }
 
 /// What every Python node of the tree last raised, by path.

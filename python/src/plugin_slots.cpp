@@ -10,6 +10,7 @@
 #include <array>
 #include <deque>
 #include <mutex>
+#include <set>
 #include <utility>
 
 #include "bindings.hpp"
@@ -198,11 +199,22 @@ std::string extensionPath() {
   return info.dli_fname;
 }
 
+/// A plugin library of the default folders that failed to load, as a Python RuntimeWarning (each once per process).
+void warnLoadProblems(const PluginRegistry& registry) {
+  static std::set<std::string> warned;
+  for (const auto& problem : registry.loadProblems())
+    if (warned.insert(problem).second) {
+      const std::string text = "skipped a plugin library that does not load: " + problem;
+      if (PyErr_WarnEx(PyExc_RuntimeWarning, text.c_str(), 1) != 0) throw py::error_already_set();
+    }
+}
+
 std::shared_ptr<PluginRegistry> sharedRegistry() {
   static std::shared_ptr<PluginRegistry> registry;  // made under the GIL, kept to the end of the process
   if (!registry) {
     auto made = std::make_shared<PluginRegistry>();
     made->loadDefaults();
+    warnLoadProblems(*made);
     registry = made;
   }
   return registry;
@@ -211,6 +223,7 @@ std::shared_ptr<PluginRegistry> sharedRegistry() {
 std::shared_ptr<PluginRegistry> freshRegistry() {
   auto registry = std::make_shared<PluginRegistry>();
   registry->loadDefaults();
+  warnLoadProblems(*registry);
   registry->loadLibrary(extensionPath(), PluginSearchEntry::Origin::Program);  // not the user's plugins: list
   return registry;
 }

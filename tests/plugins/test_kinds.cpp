@@ -1,6 +1,7 @@
 // Test plugins of every kind: an adapter, an input source, and a leaf that turns NaN after a time.
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <rmpkit/plugin.hpp>
 #include <rmpkit/tree.hpp>
@@ -80,8 +81,48 @@ class NanAfter : public rmpkit::LeafPolicy {
   double after_;
 };
 
+/// Damping on any space whose evaluate() throws from time `after` on: a std::runtime_error, or with
+/// `foreign: true` an int (what a plugin's third-party code may throw).
+class ThrowAfter : public rmpkit::LeafPolicy {
+ public:
+  static rmpkit::ParamSchema schema() {
+    rmpkit::ParamSchema s;
+    s.number("after", "time from which evaluate() throws", "s").defaultsTo(0.0).min(0);
+    s.boolean("foreign", "throw an int rather than a std::exception").defaultsTo(false);
+    return s;
+  }
+  explicit ThrowAfter(const rmpkit::PluginContext& context)
+      : after_(context.params.number("after")), foreign_(context.params.boolean("foreign")) {}
+  int dim() const override { return rmpkit::kAnyDimension; }
+  bool evaluate(const rmpkit::LeafInput& in, rmpkit::LeafOutput& out, rmpkit::Workspace*) const override {
+    out.M.setIdentity();
+    out.f = -in.xd;
+    if (in.t >= after_) {
+      if (foreign_) throw 42;
+      throw std::runtime_error("test/throw_after: thrown on purpose");
+    }
+    return true;
+  }
+
+ private:
+  double after_;
+  bool foreign_;
+};
+
+/// A leaf whose constructor throws an int: the registry must turn it into an error naming the plugin.
+class ForeignThrowInConstructor : public rmpkit::LeafPolicy {
+ public:
+  static rmpkit::ParamSchema schema() { return {}; }
+  explicit ForeignThrowInConstructor(const rmpkit::PluginContext&) { throw 7; }
+  int dim() const override { return rmpkit::kAnyDimension; }
+  bool evaluate(const rmpkit::LeafInput&, rmpkit::LeafOutput&, rmpkit::Workspace*) const override { return true; }
+};
+
 }  // namespace
 
 RMPKIT_PLUGIN_LIBRARY(rmpkit::adapterPlugin<SwitchWeights>("test/switch_weights", "sets mission weights at a time"),
                       rmpkit::inputSourcePlugin<ConstantInput>("test/constant_input", "a constant operator input"),
-                      rmpkit::leafPlugin<NanAfter>("test/nan_after", "damping that turns NaN after a time"))
+                      rmpkit::leafPlugin<NanAfter>("test/nan_after", "damping that turns NaN after a time"),
+                      rmpkit::leafPlugin<ThrowAfter>("test/throw_after", "damping whose evaluate() throws after a time"),
+                      rmpkit::leafPlugin<ForeignThrowInConstructor>("test/constructor_throws_int",
+                                                                    "a leaf whose constructor throws an int"))

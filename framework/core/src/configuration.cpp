@@ -89,6 +89,10 @@ Configuration loadConfiguration(const std::string& file, const LoadOptions& opti
     throw ConfigError({Diagnostic{file, "", "", std::filesystem::exists(file, error)
                                                     ? "cannot read the configuration: not a regular file"
                                                     : "cannot read the configuration: the file does not exist", {}}});
+  // Before reading it: a wrong file may be gigabytes.
+  const auto size = std::filesystem::file_size(file, error);
+  if (const std::string problem = documentSizeProblem(error ? 0 : size, "a configuration"); !problem.empty())
+    throw ConfigError({Diagnostic{file, "", "", problem, {}}});
   std::ifstream stream(file, std::ios::binary);
   std::ostringstream text;
   text << stream.rdbuf();

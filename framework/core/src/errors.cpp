@@ -60,4 +60,15 @@ std::string quotedList(const std::vector<std::string>& names) {
   return text;
 }
 
+std::string quotedExcerpt(const std::string& text) {
+  constexpr std::size_t kWhole = 80, kShown = 60;
+  if (text.size() <= kWhole && text.find('\n') == std::string::npos) return "'" + text + "'";
+  std::string shown;
+  for (std::size_t i = 0; i < text.size() && i < kShown; ++i) shown += text[i] == '\n' ? std::string("\u23ce") : std::string(1, text[i]);
+  // Do not end inside a UTF-8 sequence.
+  while (!shown.empty() && (static_cast<unsigned char>(shown.back()) & 0xC0) == 0x80) shown.pop_back();
+  if (!shown.empty() && (static_cast<unsigned char>(shown.back()) & 0xC0) == 0xC0) shown.pop_back();
+  return "'" + shown + "\u2026' (" + std::to_string(text.size()) + " characters)";
+}
+
 }  // namespace rmpkit

@@ -82,7 +82,6 @@ std::vector<std::string> PluginRegistry::defaultDirectories() {
 
 void PluginRegistry::loadDefaults() {
   const auto directories = defaultDirectories();
-  std::vector<std::string> problems;
   for (std::size_t i = 0; i < directories.size(); ++i) {
     std::error_code error;
     record(directories[i], i == 0 ? PluginSearchEntry::Origin::Builtin : PluginSearchEntry::Origin::Environment);
@@ -91,10 +90,9 @@ void PluginRegistry::loadDefaults() {
       searchDirectory(directories[i]);
     } catch (const PluginLoadError& load_error) {
       for (const auto& problem : load_error.problems())
-        problems.push_back(i == 0 ? problem : problem + " (from RMPKIT_PLUGIN_PATH)");
+        load_problems_.push_back(i == 0 ? problem : problem + " (from RMPKIT_PLUGIN_PATH)");
     }
   }
-  if (!problems.empty()) throw PluginLoadError(problems);
 }
 
 void PluginRegistry::record(const std::string& path, PluginSearchEntry::Origin origin) {
@@ -183,11 +181,26 @@ void PluginRegistry::loadFile(const std::string& path_text) {
     if (const std::string problem = prefixProblem(entry); !problem.empty())
       problems.push_back(path_text + ": error: " + problem);
   }
-  if (!problems.empty()) throw PluginLoadError(problems);
+  // The schemas are the plugins' own code: one that throws (a parameter declared twice, say) refuses its library.
+  std::vector<ParamSchema> schemas;
   for (const auto& entry : manifest->entries) {
+    try {
+      schemas.push_back(entry.schema());
+    } catch (const std::exception& problem) {
+      std::string what = problem.what();
+      if (what.rfind("error: ", 0) == 0) what.erase(0, 7);  // rmpkit's own errors start so; said once here
+      problems.push_back(path_text + ": error: plugin '" + entry.id + "': its parameter schema is malformed: " + what);
+    } catch (...) {
+      problems.push_back(path_text + ": error: plugin '" + entry.id + "': building its parameter schema threw a "
+                         "value that is not a std::exception");
+    }
+  }
+  if (!problems.empty()) throw PluginLoadError(problems);
+  for (std::size_t k = 0; k < manifest->entries.size(); ++k) {
+    const auto& entry = manifest->entries[k];
     RegisteredPlugin plugin;
     plugin.entry = &entry;
-    plugin.schema = entry.schema();
+    plugin.schema = std::move(schemas[k]);
     plugin.library_path = canonical;
     plugin.library = handle;
     plugins_.emplace(entry.id, std::move(plugin));
@@ -206,9 +219,12 @@ std::vector<std::string> PluginRegistry::unknownIdNotes(const std::string& id) c
   std::string where = builtin ? "rmpkit's plugin folder (rmpkit/plugins beside librmpkit); " : "";
   where += environment.empty() ? "RMPKIT_PLUGIN_PATH: not set" : "RMPKIT_PLUGIN_PATH: " + joined(environment);
   where += given.empty() ? "; no 'plugins:' list" : "; 'plugins:' list: " + joined(given);
-  return {"'" + id + "' may come from a library that is not on the configuration's 'plugins:' list or on "
-          "RMPKIT_PLUGIN_PATH (':'-separated directories): add its file or folder to either",
-          "searched: " + where};
+  std::vector<std::string> notes = {"'" + id + "' may come from a library that is not on the configuration's "
+                                    "'plugins:' list or on RMPKIT_PLUGIN_PATH (':'-separated directories): add its "
+                                    "file or folder to either",
+                                    "searched: " + where};
+  for (const auto& problem : load_problems_) notes.push_back("skipped, so its plugins are missing: " + problem);
+  return notes;
 }
 
 const RegisteredPlugin* PluginRegistry::find(const std::string& id) const {
@@ -243,7 +259,15 @@ namespace {
 // holds (in that order).
 template <typename T>
 std::shared_ptr<const T> createAs(const RegisteredPlugin& plugin, const PluginContext& context) {
-  Plugin* object = plugin.entry->create(context);
+  Plugin* object = nullptr;
+  try {
+    object = plugin.entry->create(context);
+  } catch (const std::exception&) {
+    throw;
+  } catch (...) {
+    throw Error(plugin.library_path + ": error: plugin '" + plugin.entry->id + "': its constructor threw a value "
+                "that is not a std::exception");
+  }
   T* typed = dynamic_cast<T*>(object);
   if (typed == nullptr) {
     delete object;

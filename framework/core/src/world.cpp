@@ -24,7 +24,7 @@ double parseNumber(const std::string& token, int line) {
   char* end = nullptr;
   const double value = std::strtod(token.c_str(), &end);
   if (token.empty() || end != token.c_str() + token.size() || !std::isfinite(value))
-    throw MeshError(lineText(line, "expected a finite number; got '" + token + "'"));
+    throw MeshError(lineText(line, "expected a finite number; got " + quotedExcerpt(token)));
   return value;
 }
 
@@ -46,7 +46,7 @@ void readAsciiStl(std::istream& in, TriangleMesh& mesh) {
     const std::string key = lower(t[0]);
     if (key == "vertex") {
       if (in_loop < 0) throw MeshError(lineText(line, "'vertex' outside 'outer loop' ... 'endloop'"));
-      if (t.size() != 4) throw MeshError(lineText(line, "expected 'vertex X Y Z'; got '" + text + "'"));
+      if (t.size() != 4) throw MeshError(lineText(line, "expected 'vertex X Y Z'; got " + quotedExcerpt(text)));
       mesh.vertices.emplace_back(parseNumber(t[1], line), parseNumber(t[2], line), parseNumber(t[3], line));
       ++in_loop;
     } else if (key == "outer") {
@@ -92,10 +92,10 @@ void readObj(std::istream& in, TriangleMesh& mesh) {
     const auto t = tokens(text);
     if (t.empty() || t[0][0] == '#') continue;
     if (t[0] == "v") {
-      if (t.size() != 4 && t.size() != 5) throw MeshError(lineText(line, "expected 'v X Y Z'; got '" + text + "'"));
+      if (t.size() != 4 && t.size() != 5) throw MeshError(lineText(line, "expected 'v X Y Z'; got " + quotedExcerpt(text)));
       mesh.vertices.emplace_back(parseNumber(t[1], line), parseNumber(t[2], line), parseNumber(t[3], line));
     } else if (t[0] == "f") {
-      if (t.size() < 4) throw MeshError(lineText(line, "a face needs at least 3 vertices; got '" + text + "'"));
+      if (t.size() < 4) throw MeshError(lineText(line, "a face needs at least 3 vertices; got " + quotedExcerpt(text)));
       std::vector<int> face;
       for (std::size_t k = 1; k < t.size(); ++k) {
         const std::string index = t[k].substr(0, t[k].find('/'));
@@ -103,7 +103,7 @@ void readObj(std::istream& in, TriangleMesh& mesh) {
         const long value = std::strtol(index.c_str(), &end, 10);
         const long n = static_cast<long>(mesh.vertices.size());
         if (index.empty() || end != index.c_str() + index.size() || value == 0)
-          throw MeshError(lineText(line, "expected a vertex index (1-based, or negative from the end); got '" + t[k] + "'"));
+          throw MeshError(lineText(line, "expected a vertex index (1-based, or negative from the end); got " + quotedExcerpt(t[k])));
         const long resolved = value > 0 ? value - 1 : n + value;
         if (resolved < 0 || resolved >= n)
           throw MeshError(lineText(line, "face refers to vertex " + std::to_string(value) + ", but " +

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -34,8 +35,8 @@ void readSeeds(YamlReader& reader, const YAML::Node& study, StudySpec& spec) {
   } else if (seeds.IsScalar()) {
     long long count = 0;
     if (!YAML::convert<long long>::decode(seeds, count) || count < 1 || count > 100000)
-      fail(seeds, "key 'seeds' must be a whole number from 1 to 100000 (seeds 1..N) or a list of seeds; got '" +
-                      seeds.Scalar() + "'");
+      fail(seeds, "key 'seeds' must be a whole number from 1 to 100000 (seeds 1..N) or a list of seeds; got " +
+                      quotedExcerpt(seeds.Scalar()));
     for (long long s = 1; s <= count; ++s) spec.seeds.push_back(static_cast<unsigned long long>(s));
   } else if (seeds.IsSequence()) {
     for (std::size_t i = 0; i < seeds.size(); ++i) {
@@ -65,6 +66,7 @@ bool readOverrides(YamlReader& reader, const YAML::Node& v, const std::string& p
       ok = false;
     } else {
       variant.overrides.push_back(set[k].Scalar());
+      variant.override_places.push_back(reader.locate(set[k], ""));
     }
   }
   return ok;
@@ -78,6 +80,7 @@ bool readVariant(YamlReader& reader, const YAML::Node& v, const std::string& pat
     return false;
   }
   reader.checkKeys(v, {"method", "robot", "config", "set"}, "", path, "", "key", "keys");
+  variant.place = reader.locate(v, "");
   bool ok = true;
   for (const char* key : {"method", "robot", "config"}) {
     const YAML::Node value = child(v, key);
@@ -142,7 +145,8 @@ bool readAxisValues(YamlReader& reader, const YAML::Node& entry, const std::stri
       for (long long j = 0; j < tasks; ++j)
         if (i != j)
           axis.values.push_back(StudyAxisValue{std::to_string(i) + "-" + std::to_string(j),
-                                               {target_path + "=[" + std::to_string(i) + ", " + std::to_string(j) + "]"}});
+                                               {target_path + "=[" + std::to_string(i) + ", " + std::to_string(j) + "]"},
+                                               {reader.locate(pairs, "")}});
     return true;
   }
   if (!values.IsSequence() || values.size() == 0) {
@@ -156,12 +160,14 @@ bool readAxisValues(YamlReader& reader, const YAML::Node& entry, const std::stri
     if (value.IsScalar() && !target_path.empty()) {
       out.label = value.Scalar();
       out.overrides.push_back(target_path + "=" + value.Scalar());
+      out.override_places.push_back(reader.locate(value, ""));
     } else if (value.IsMap() && child(value, "label").IsScalar()) {
       reader.checkKeys(value, {"label", "set"}, "", path, "", "key", "keys");
       out.label = child(value, "label").Scalar();
       StudyVariant holder;
       ok = readOverrides(reader, value, path, holder) && ok;
       out.overrides = holder.overrides;
+      out.override_places = holder.override_places;
     } else {
       reader.error(value, "", path, "", "values entry " + std::to_string(k) + " must be a scalar (with the axis' "
                    "'path') or a mapping {label, set}");
@@ -202,7 +208,11 @@ bool readAxis(YamlReader& reader, const YAML::Node& entry, const std::string& pa
   StudyVariant common;  // overrides applied with every value of the axis
   ok = readOverrides(reader, entry, path, common) && ok;
   ok = readAxisValues(reader, entry, path, axis) && ok;
-  for (auto& value : axis.values) value.overrides.insert(value.overrides.begin(), common.overrides.begin(), common.overrides.end());
+  for (auto& value : axis.values) {
+    value.overrides.insert(value.overrides.begin(), common.overrides.begin(), common.overrides.end());
+    value.override_places.insert(value.override_places.begin(), common.override_places.begin(),
+                                 common.override_places.end());
+  }
   return ok;
 }
 
@@ -233,6 +243,10 @@ StudySpec loadStudy(const std::string& file) {
   spec.file = file;
   if (!std::filesystem::is_regular_file(file))
     throw ConfigError({Diagnostic{file, "", "", "cannot read the study: the file does not exist", {}}});
+  std::error_code error;
+  const auto size = std::filesystem::file_size(file, error);
+  if (const std::string problem = config::documentSizeProblem(error ? 0 : size, "a study file"); !problem.empty())
+    throw ConfigError({Diagnostic{file, "", "", problem, {}}});
   std::ifstream stream(file, std::ios::binary);
   std::ostringstream text;
   text << stream.rdbuf();
@@ -384,16 +398,59 @@ LoadOptions loadOptions(const StudyJob& job, const std::shared_ptr<PluginRegistr
   return load;
 }
 
+/// A configuration's problems as the study file shows them: a problem of a set: entry at that entry's line in the
+/// study file, any other with a note naming the variant that loaded the configuration.
+void studyDiagnostics(const ConfigError& error, const StudyJob& job, std::vector<Diagnostic>& out) {
+  std::vector<std::string> overrides = job.variant->overrides, places = job.variant->override_places;
+  for (const auto* value : job.values) {
+    overrides.insert(overrides.end(), value->overrides.begin(), value->overrides.end());
+    places.insert(places.end(), value->override_places.begin(), value->override_places.end());
+  }
+  const std::string variant = "variant '" + job.variant->method + "' (" + job.variant->robot + ") at " + job.variant->place;
+  for (Diagnostic d : error.diagnostics()) {
+    const auto it = d.location.rfind("--set ", 0) == 0
+                        ? std::find(overrides.begin(), overrides.end(), d.location.substr(6))
+                        : overrides.end();
+    const auto k = static_cast<std::size_t>(it - overrides.begin());
+    if (it != overrides.end() && k < places.size()) {
+      d.notes.push_back("in the set: entry '" + *it + "' of the " + variant + ", applied to " + job.variant->config);
+      d.location = places[k];
+    } else {
+      d.notes.push_back("in " + job.variant->config + ", loaded for the " + variant);
+    }
+    if (std::find_if(out.begin(), out.end(), [&](const Diagnostic& o) {
+          return o.location == d.location && o.message == d.message;
+        }) == out.end())
+      out.push_back(std::move(d));
+  }
+}
+
 /// Loads each distinct (variant, axis values) of the jobs once, in this thread, so that bad input stops the study
-/// before anything runs (and every plugin library the files name is loaded into the shared registry).
+/// before anything runs (and every plugin library the files name is loaded into the shared registry). Throws one
+/// ConfigError with the problems of every variant.
 void checkConfigurations(const std::vector<StudyJob>& jobs, const std::shared_ptr<PluginRegistry>& registry) {
   std::vector<std::pair<const StudyVariant*, std::vector<const StudyAxisValue*>>> seen;
+  std::vector<Diagnostic> problems;
   for (const StudyJob& job : jobs) {
     const auto key = std::make_pair(job.variant, job.values);
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
     seen.push_back(key);
-    loadConfiguration(job.variant->config, loadOptions(job, registry));
+    try {
+      const Configuration configuration = loadConfiguration(job.variant->config, loadOptions(job, registry));
+      if (dynamic_cast<const RunReporting*>(configuration.input.get()) == nullptr)
+        problems.push_back(Diagnostic{job.variant->place, "", configuration.input_id,
+                                      "variant '" + job.variant->method + "' (" + job.variant->robot + "): " +
+                                          (configuration.input ? "its input source '" + configuration.input_id +
+                                                                     "' measures nothing a study can tabulate"
+                                                               : std::string("its configuration has no input source")) +
+                                          "; a study needs one that measures transitions, such as "
+                                          "input/simulated_operator",
+                                      {"configuration: " + job.variant->config}});
+    } catch (const ConfigError& error) {
+      studyDiagnostics(error, job, problems);
+    }
   }
+  if (!problems.empty()) throw ConfigError(problems);
 }
 
 }  // namespace
@@ -401,13 +458,11 @@ void checkConfigurations(const std::vector<StudyJob>& jobs, const std::shared_pt
 StudyTable runStudy(const StudySpec& spec, const StudyOptions& options) {
   std::vector<StudyJob> jobs = enumerateJobs(spec, options);
   auto registry = std::make_shared<PluginRegistry>();
-  try {
-    registry->loadDefaults();
-  } catch (const PluginLoadError& problem) {
-    std::vector<Diagnostic> diagnostics;
-    for (const auto& line : problem.problems())
-      diagnostics.push_back(Diagnostic{spec.file, "", "", "while loading the default plugins: " + line, {}});
-    throw ConfigError(diagnostics);
+  registry->loadDefaults();
+  for (const auto& problem : registry->loadProblems()) {
+    const std::string line = "skipped a plugin library that does not load: " + problem;
+    if (options.warn) options.warn(line);
+    else std::cerr << "warning: " << line << "\n";
   }
   checkConfigurations(jobs, registry);
   std::atomic<std::size_t> next{0};

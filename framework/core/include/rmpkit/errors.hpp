@@ -35,6 +35,10 @@ std::vector<std::string> nearestNames(const std::string& name, const std::vector
 /// "\n  note: did you mean ...?" with the nearest names, or "\n  note: <what> are: ..." listing them when none is near.
 std::string suggestionNote(const std::string& name, const std::vector<std::string>& candidates, const char* what);
 
+/// Text found in the input, as a message quotes it: 'text' when it is one line of at most 80 characters, else its
+/// first 60 characters (line breaks as ⏎) then "…' (N characters)", so a wrong file never floods a message.
+std::string quotedExcerpt(const std::string& text);
+
 /// "'a', 'b' or 'c'" for a list of names.
 std::string quotedList(const std::vector<std::string>& names);
 

@@ -59,8 +59,12 @@ class PluginRegistry {
   /// duplicate id, an id whose kind prefix (rmp/, map/, adapter/, input/) is not its kind's. Loading the same file
   /// twice is a no-op. The origin says who asked for it (for unknownIdNotes()).
   void loadLibrary(const std::string& path, PluginSearchEntry::Origin origin = PluginSearchEntry::Origin::Given);
-  /// loadDirectory() for each default directory that exists; the RMPKIT_PLUGIN_PATH ones must exist.
+  /// loadDirectory() for each default directory that exists; the RMPKIT_PLUGIN_PATH ones must exist. Never throws
+  /// for a library that fails: it loads every other one and lists the failure in loadProblems().
   void loadDefaults();
+  /// What loadDefaults() could not load, one "FILE: error: ..." per problem (a missing RMPKIT_PLUGIN_PATH directory,
+  /// a library that does not load or whose plugins are malformed): callers print these as warnings.
+  const std::vector<std::string>& loadProblems() const { return load_problems_; }
 
   /// The plugin with this id, or null.
   const RegisteredPlugin* find(const std::string& id) const;
@@ -78,7 +82,8 @@ class PluginRegistry {
   std::vector<std::string> unknownIdNotes(const std::string& id) const;
 
   /// Creates a plugin object of the given id and kind; the object keeps its library loaded.
-  /// Throws Error for an unknown id or the wrong kind, and whatever the plugin's constructor throws.
+  /// Throws Error for an unknown id or the wrong kind, and whatever std::exception the plugin's constructor throws
+  /// (anything else it throws becomes an Error naming the plugin and its library).
   std::shared_ptr<const LeafPolicy> createLeaf(const std::string& id, const PluginContext& context) const;
   std::shared_ptr<const TaskMap> createTaskMap(const std::string& id, const PluginContext& context) const;
   std::shared_ptr<const Adapter> createAdapter(const std::string& id, const PluginContext& context) const;
@@ -92,6 +97,7 @@ class PluginRegistry {
   std::map<std::string, RegisteredPlugin> plugins_;
   std::vector<std::string> library_paths_;
   std::vector<PluginSearchEntry> searched_;
+  std::vector<std::string> load_problems_;
 };
 
 }  // namespace rmpkit

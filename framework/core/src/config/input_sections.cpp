@@ -1,4 +1,5 @@
 // The operator's input manifold H (input_space) and the {type, params} sections of the input source and the adapter.
+#include <algorithm>
 #include <cmath>
 
 #include "config/sections.hpp"
@@ -143,6 +144,8 @@ void readPluginSection(YamlReader& reader, const YAML::Node& root, const char* s
   const Parameters params = reader.validate(child(node, "params"), type_node, plugin->schema,
                                             std::string(section) + ".params", path, id, "parameter", "parameters", &ok);
   if (!ok || !c.tree) return;
+  // An input_space section that failed has said why; this plugin's "needs an input_space" would only repeat it.
+  if (const YAML::Node space = child(root, "input_space"); space.IsDefined() && !space.IsNull() && !c.input_space) return;
   const ParentSpace none{};
   const PluginContext context{params, none, c.robot, path, c.seed, &c.world, c.input_space.get()};
   try {
@@ -158,14 +161,18 @@ void readPluginSection(YamlReader& reader, const YAML::Node& root, const char* s
 }  // namespace
 
 void readPluginSections(YamlReader& reader, const YAML::Node& root, Configuration& c) {
+  // A tree with nodes left out (their errors reported) is not the tree the file describes: checking the input
+  // source and adapter against it (mission nodes, dimensions) would report follow-ons of those errors.
+  const bool tree_whole = std::none_of(reader.diagnostics.begin(), reader.diagnostics.end(),
+                                       [](const Diagnostic& d) { return d.path.rfind("/tree", 0) == 0; });
   readPluginSection(reader, root, "input", PluginKind::InputSource, c, [&](const std::string& id, const PluginContext& context) {
     auto input = c.registry->createInputSource(id, context);
-    input->createWorkspace(*c.tree);  // throws ParameterError if the tree does not fit
+    if (tree_whole) input->createWorkspace(*c.tree);  // throws ParameterError if the tree does not fit
     c.input = input;
   }, &c.input_id);
   readPluginSection(reader, root, "adapter", PluginKind::Adapter, c, [&](const std::string& id, const PluginContext& context) {
     auto adapter = c.registry->createAdapter(id, context);
-    adapter->createWorkspace(*c.tree);
+    if (tree_whole) adapter->createWorkspace(*c.tree);
     c.adapter = adapter;
   }, &c.adapter_id);
 }

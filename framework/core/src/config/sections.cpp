@@ -128,14 +128,9 @@ void loadListedPlugins(YamlReader& reader, const YAML::Node& plugins, PluginRegi
 
 void readPlugins(YamlReader& reader, const YAML::Node& root, const LoadOptions& options, Configuration& configuration) {
   configuration.registry = options.registry ? options.registry : std::make_shared<PluginRegistry>();
-  if (!options.registry) {
-    try {
-      configuration.registry->loadDefaults();
-    } catch (const PluginLoadError& problem) {
-      for (const auto& line : problem.problems())
-        reader.diagnostics.push_back(Diagnostic{reader.source(), "", "", "while loading the default plugins: " + line, {}});
-    }
-  }
+  // A library of the default folders that fails is skipped (the caller warns with loadProblems()); an id of it that
+  // the file uses is then unknown, with the reason in its notes.
+  if (!options.registry) configuration.registry->loadDefaults();
   if (const YAML::Node plugins = child(root, "plugins"); plugins.IsDefined())
     loadListedPlugins(reader, plugins, *configuration.registry);
 }

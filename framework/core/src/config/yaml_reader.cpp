@@ -36,12 +36,20 @@ std::string describeFound(const YAML::Node& node) {
     case YAML::NodeType::Null: return "nothing";
     case YAML::NodeType::Sequence: return "a list";
     case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Scalar: return quotedExcerpt(node.Scalar());
     default: return "nothing";
   }
 }
 
+std::string documentSizeProblem(std::size_t size, const char* what) {
+  if (size <= kMaxDocumentBytes) return "";
+  return "the file holds " + std::to_string(size) + " bytes; " + what + " is at most " +
+         std::to_string(kMaxDocumentBytes) + " bytes (1 MiB): is it the right file?";
+}
+
 YAML::Node parseDocument(const std::string& text, const std::string& source) {
+  if (const std::string problem = documentSizeProblem(text.size(), "a YAML document"); !problem.empty())
+    throw ConfigError({Diagnostic{source, "", "", problem, {}}});
   try {
     return YAML::Load(text);
   } catch (const YAML::ParserException& problem) {

@@ -24,7 +24,13 @@ YAML::Node keyOf(const YAML::Node& map, const std::string& key);
 std::string describeFound(const YAML::Node& node);
 /// A number as a message shows it (shortest round text).
 std::string numberText(double value);
-/// The text of a YAML document parsed; throws ConfigError "invalid YAML: ..." at its place.
+/// The largest configuration or study file read (bytes): yaml-cpp needs ~250 bytes of memory and ~5 µs per list
+/// entry, so a wrong file (a log.csv, a 5-million-entry list) would take minutes and gigabytes before any message.
+constexpr std::size_t kMaxDocumentBytes = std::size_t{1} << 20;
+/// "the file is N bytes; a ... is at most 1 MiB" when size is over kMaxDocumentBytes, else empty.
+std::string documentSizeProblem(std::size_t size, const char* what);
+/// The text of a YAML document parsed; throws ConfigError "invalid YAML: ..." at its place, or when the text is
+/// longer than kMaxDocumentBytes.
 YAML::Node parseDocument(const std::string& text, const std::string& source);
 
 /// One file's reader: where messages point, the overrides applied to it, and every diagnostic so far.

@@ -17,12 +17,15 @@ struct StudyVariant {
   std::string robot;                   ///< e.g. "free_flyer"
   std::string config;                  ///< configuration file (relative paths resolve against the study file)
   std::vector<std::string> overrides;  ///< "--set" expressions applied to it
+  std::vector<std::string> override_places;  ///< "study.yaml:line:col" of each override (messages point there)
+  std::string place;                   ///< "study.yaml:line:col" of the variant's entry
 };
 
 /// One value of a sweep axis: its label (in study.csv and run names) and the overrides it applies.
 struct StudyAxisValue {
   std::string label;                   ///< e.g. "0.5", "2x", "2-3"
   std::vector<std::string> overrides;  ///< "--set" expressions, after the variant's own
+  std::vector<std::string> override_places;  ///< "study.yaml:line:col" of each override
 };
 
 /// A sweep axis of a study: every run is made at each of its values (operator noise, skill, the task pair).
@@ -84,6 +87,7 @@ struct StudyOptions {
   int shard_index = 1, shard_count = 1;
   std::string out_dir;                 ///< each run writes out_dir/runs/<method>-<robot>-<seed>/
   std::function<void(const std::string&)> progress;  ///< one line per finished run, or empty
+  std::function<void(const std::string&)> warn;      ///< a problem that does not stop the study; empty: stderr
 };
 
 /// Runs this shard's share of the study's runs (every Nth, by run index), jobs at a time; rows in run order.
