@@ -27,6 +27,7 @@ add_library(rmpkit_core SHARED
   core/src/plugin_registry.cpp
   core/src/relative_frame.cpp
   core/src/rmp.cpp
+  core/src/package_resolver.cpp
   core/src/robot_model.cpp
   core/src/symmetric_eigen.cpp
   core/src/task_maps.cpp

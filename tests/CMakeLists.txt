@@ -65,6 +65,7 @@ add_executable(rmpkit_tests
   test_kdl_oracle.cpp
   test_kinematics.cpp
   test_lie.cpp
+  test_mimic.cpp
   test_param_fields.cpp
   test_plugin_loader.cpp
   test_robot_application.cpp

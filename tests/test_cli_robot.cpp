@@ -101,3 +101,26 @@ TEST_CASE("rmpkit robot reports bad input with exit code 2", "[cli][errors]") {
   CHECK(unknown.exit_code == 2);
   CHECK_THAT(unknown.out, Catch::StartsWith("rmpkit: error: unknown command 'frobnicate'; expected run, live, check, step, describe, plugins, study, merge, plot, view, new-plugin or robot\n"));
 }
+
+TEST_CASE("rmpkit robot shows mimic joints, narrowed limits, limit warnings and package:// meshes", "[cli][mimic]") {
+  const Run mimic = runCli("robot " + test::sourcePath("robots/mimic_gripper/mimic_gripper.urdf"));
+  REQUIRE(mimic.exit_code == 0);
+  CHECK_THAT(mimic.out, Catch::Contains("left_finger_joint  prismatic  hand -> left_finger  axis [0, 1, 0]  limits "
+                                        "[0, 0.035] m (URDF [0, 0.04], narrowed by its mimic joints)"));
+  CHECK_THAT(mimic.out, Catch::Contains("mimic: q = 1 * left_finger_joint + 0 (no coordinate of its own)"));
+  CHECK_THAT(mimic.out, Catch::Contains("nq = 5, nv = 5"));
+  const std::string limits = test::sourcePath("tests/robots/limits_left_out.urdf");
+  const test::CliRun warned = test::runCli("robot " + limits);
+  REQUIRE(warned.exit_code == 0);
+  CHECK_THAT(warned.err, Catch::StartsWith(limits + ":14:5: warning: joint 'wheel': <limit> has no 'lower' and no 'upper'"));
+  const std::string gripper = test::sourcePath("tests/robots/ros_ws/src/gripper_pkg/urdf/gripper.urdf");
+  const Run unresolved = runCli("robot " + gripper);
+  CHECK_THAT(unresolved.out, Catch::Contains("mesh 'package://rmpkit_test_gripper/meshes/palm.stl' (unresolved, " +
+                                             gripper + ":9:17; --package-path DIR names a folder of packages)"));
+  const Run resolved = runCli("robot " + gripper + " --package-path " + test::sourcePath("tests/robots/ros_ws"));
+  CHECK_THAT(resolved.out, Catch::Contains("mesh 'package://rmpkit_test_gripper/meshes/palm.stl' -> " +
+                                           test::sourcePath("tests/robots/ros_ws/src/gripper_pkg/meshes/palm.stl")));
+  const Run xacro = runCli("robot " + test::sourcePath("tests/robots/limits_left_out.urdf") + ".xacro");
+  CHECK(xacro.exit_code == 2);
+  CHECK_THAT(xacro.out, Catch::Contains("this is a xacro file (by its name)"));
+}

@@ -126,9 +126,9 @@ TEST_CASE("rmpkit step takes u_H from the input source, or from --u, through the
   // The operator's delay gives a first step no evidence; without it one step's likelihoods show the input.
   const std::string no_delay = "adapter.params.operator_delay=0";
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(library.controller->inputDim(), 0.7);
-  LibraryStep prompt(kFreeFlyer, LoadOptions{{no_delay}, {}, {}});
+  LibraryStep prompt(kFreeFlyer, LoadOptions{{no_delay}, {}, {}, {}});
   const Eigen::VectorXd without_u = prompt.step(config.q0, config.qd0, 0.5);
-  LibraryStep given(kFreeFlyer, LoadOptions{{no_delay}, {}, {}});
+  LibraryStep given(kFreeFlyer, LoadOptions{{no_delay}, {}, {}, {}});
   const Eigen::VectorXd with_u = given.step(config.q0, config.qd0, 0.5, &u);
   const CliRun run =
       runCli("step " + kFreeFlyer + " --t 0.5 --set " + no_delay + " --u " + argumentText(u) + " --json");

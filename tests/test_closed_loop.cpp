@@ -223,6 +223,33 @@ TEST_CASE("the planar arm given a target out of reach settles at the closest poi
   std::filesystem::remove_all(out);
 }
 
+TEST_CASE("the mimic gripper reaches its point and both fingers stay inside their limits", "[closed_loop][mimic]") {
+  const auto out = test::scratchPath("rmpkit_mimic_gripper_grasp");
+  LoadOptions options;
+  options.overrides = {"outputs.log_every=1"};
+  const Configuration experiment = loadConfiguration(test::sourcePath("configs/examples/mimic_gripper_grasp.yaml"), options);
+  const RobotModel& robot = *experiment.robot;
+  REQUIRE(robot.nq() == 5);
+  const RunResult result = runExperiment(experiment, RunOptions{out, {}, {}});
+  REQUIRE(result.ok);
+  CHECK(result.joint_limit_violations == 0);
+  Kinematics kinematics(robot);
+  kinematics.update(result.final_q, result.final_qd);
+  CHECK((kinematics.linkPose(robot.linkIndex("tcp")).t - Eigen::Vector3d(0.4, 0.2, 0.35)).norm() < 1e-3);
+  // The posture pulls the left finger to 0.05 m; the right finger, q_right = q_left, allows 0.035 m: the left one
+  // opens (from 0.01 m) but never past 0.035 m, at any logged step.
+  const Joint& left = robot.joints()[robot.jointIndex("left_finger_joint")];
+  const Joint& right = robot.joints()[robot.jointIndex("right_finger_joint")];
+  std::vector<std::string> header;
+  const auto rows = readLog(out + "/log.csv", header);
+  REQUIRE(rows.size() > 100);
+  double widest = 0.0;
+  for (const auto& row : rows) widest = std::max(widest, row[1 + left.q_index]);
+  CHECK(widest <= right.urdf_limits.upper);
+  CHECK(result.final_q[left.q_index] > 0.03);
+  std::filesystem::remove_all(out);
+}
+
 TEST_CASE("the free flyer turns by 170 degrees from its configuration file", "[closed_loop][free_flyer]") {
   const Configuration experiment = loadConfiguration(test::sourcePath("configs/examples/free_flyer_turn.yaml"));
   const RunResult result = runExperiment(experiment, RunOptions{});

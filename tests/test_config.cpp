@@ -113,7 +113,7 @@ TEST_CASE("every error of a file is reported, in file order", "[config][errors]"
   CHECK(errorsOf(yaml) ==
         "test.yaml:3:3: error: /robot: unknown key 'floating'\n"
         "  note: did you mean 'floating_base'?\n"
-        "  note: accepted keys: urdf, floating_base, base_position, base_rpy, q0, qd0, collision_bodies\n"
+        "  note: accepted keys: urdf, floating_base, base_position, base_rpy, q0, qd0, collision_bodies, packages\n"
         "test.yaml:5:43: error: /tree/calm (rmp/damping): parameter 'eta' must be >= 0; got -1, expected a number >= 0\n"
         "test.yaml:8:7: error: /simulation: key 'dt' must be in (0, 1]; got 0, expected a number in (0, 1]");
 }

@@ -125,3 +125,9 @@ TEST_CASE("the floating-base option turns a fixed-base URDF into a free-flying r
   CHECK(model->configurationNames()[3] == "floating_base/qw");
   checkRobot(*model, 5, 17);
 }
+
+TEST_CASE("kinematics with mimic joints against finite differences", "[kinematics][mimic]") {
+  const RobotModel chain = RobotModel::fromUrdfFile(test::sourcePath("tests/robots/mimic_chain.urdf"));
+  checkRobot(chain, 10, 15);
+  checkRobot(*test::loadRobot("mimic_gripper/mimic_gripper.urdf"), 10, 16);
+}

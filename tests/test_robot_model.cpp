@@ -1,10 +1,16 @@
 // URDF parsing: the model's layout, collision bodies, and every error message by its text.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
 
+#include "rmpkit/kinematics.hpp"
 #include "rmpkit/robot_model.hpp"
 #include "support/test_support.hpp"
 
@@ -105,7 +111,8 @@ TEST_CASE("collision elements of every shape are parsed with their sizes and ori
   CHECK(bodies[2].shape == CollisionBody::Shape::Cylinder);
   CHECK(bodies[2].length == 0.4);
   CHECK(bodies[3].mesh_filename == "meshes/part.stl");
-  CHECK(bodies[3].mesh_path == "/data/robots/meshes/part.stl");
+  CHECK(bodies[3].mesh_path.empty());  // resolved against the URDF's folder, where no such file is
+  CHECK(bodies[3].mesh_searched == std::vector<std::string>{"no file /data/robots/meshes/part.stl"});
   CHECK(bodies[3].mesh_scale == Eigen::Vector3d(2, 2, 2));
 }
 
@@ -167,7 +174,7 @@ TEST_CASE("every problem of a URDF is reported at once", "[robot][errors]") {
   }
 }
 
-TEST_CASE("a zero joint axis and unsupported mimic joints are refused", "[robot][errors]") {
+TEST_CASE("a zero joint axis is refused", "[robot][errors]") {
   const std::string xml = robotWith(std::string(kTwoLinks) + R"(  <link name="c"/>
   <joint name="j" type="continuous">
     <parent link="base"/><child link="arm"/><axis xyz="0 0 0"/>
@@ -181,7 +188,7 @@ TEST_CASE("a zero joint axis and unsupported mimic joints are refused", "[robot]
     FAIL("expected an error");
   } catch (const RobotModelError& error) {
     CHECK_THAT(error.what(), Catch::Contains("axis.urdf:7:45: error: joint 'j': axis '0 0 0' is not a non-zero vector of 3 numbers"));
-    CHECK_THAT(error.what(), Catch::Contains("axis.urdf:10:43: error: joint 'm': <mimic> joints are not supported"));
+    CHECK_THAT(error.what(), !Catch::Contains("joint 'm'"));  // a continuous joint following another one is fine
   }
 }
 
@@ -225,4 +232,155 @@ TEST_CASE("integrate and checkState", "[robot]") {
   Eigen::VectorXd nan_v = Eigen::VectorXd::Zero(7);
   nan_v[2] = std::nan("");
   REQUIRE_THROWS_WITH(robot->checkState(q, nan_v), Catch::StartsWith("velocity is not finite for robot 'panda'"));
+}
+
+TEST_CASE("a xacro file is refused with the command that expands it", "[robot][errors][xacro]") {
+  const std::string named = test::scratchPath("rmpkit_arm.urdf.xacro");
+  {
+    std::ofstream file(named);
+    file << robotWith(kTwoLinks);
+  }
+  REQUIRE_THROWS_WITH(RobotModel::fromUrdfFile(named),
+                      named + ": error: this is a xacro file (by its name); rmpkit reads URDF, not xacro macros; expand "
+                      "it first: xacro " + named + " > model.urdf (xacro comes with ROS, e.g. ros-humble-xacro; Debian "
+                      "has no package of it), then load model.urdf");
+  const std::string declared = "<?xml version=\"1.0\"?>\n<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n"
+                               "  <link name=\"base\"/>\n</robot>\n";
+  REQUIRE_THROWS_WITH(RobotModel::fromUrdfString(declared, "arm.urdf"),
+                      Catch::StartsWith("arm.urdf:2:1: error: this is a xacro file (<robot xmlns:xacro=...>); rmpkit "
+                                        "reads URDF, not xacro macros; expand it first: xacro arm.urdf > model.urdf"));
+  const std::string used = robotWith("  <link name=\"base\"/>\n  <xacro:include filename=\"arm.xacro\"/>\n");
+  REQUIRE_THROWS_WITH(RobotModel::fromUrdfString(used, "arm.urdf"),
+                      Catch::StartsWith("arm.urdf:4:3: error: this is a xacro file (<xacro:include>); rmpkit reads URDF"));
+}
+
+TEST_CASE("limits without bounds read as urdfdom, MoveIt and Pinocchio read them, with a located warning",
+          "[robot][limits]") {
+  const auto path = test::sourcePath("tests/robots/limits_left_out.urdf");
+  const RobotModel robot = RobotModel::fromUrdfFile(path);
+  const Joint& wheel = robot.joints()[robot.jointIndex("wheel")];
+  CHECK(wheel.type == JointType::Revolute);
+  CHECK(wheel.limits.lower == 0.0);
+  CHECK(wheel.limits.upper == 0.0);
+  CHECK(wheel.limits.velocity == 2.0);
+  const Joint& lift = robot.joints()[robot.jointIndex("lift")];
+  CHECK(lift.limits.lower == 0.0);
+  CHECK(lift.limits.upper == 0.4);
+  const Joint& turret = robot.joints()[robot.jointIndex("turret")];
+  CHECK(turret.limits.lower == -std::numeric_limits<double>::infinity());
+  CHECK(turret.limits.upper == std::numeric_limits<double>::infinity());
+  const auto& warnings = robot.warnings();
+  REQUIRE(warnings.size() == 4);
+  CHECK(warnings[0] == path + ":14:5: warning: joint 'wheel': <limit> has no 'lower' and no 'upper'; read as 0, as "
+                              "urdfdom reads it for MoveIt and Pinocchio: the range is [0, 0], so the joint cannot move "
+                              "(MoveIt holds it there; rmp/joint_limits leaves it out); give 'lower' and 'upper', or "
+                              "type=\"continuous\" for a joint that turns freely");
+  CHECK(warnings[1] == path + ":19:5: warning: joint 'lift': <limit> has no 'lower'; read as 0, as urdfdom reads it "
+                              "for MoveIt and Pinocchio: the range is [0, 0.4]");
+  CHECK(warnings[2] == path + ":24:5: warning: joint 'turret': lower -inf: no bound on that side (ROS 1's urdfdom "
+                              "reads it so for MoveIt and Pinocchio; Debian's urdfdom refuses it, so rmpkit reads it "
+                              "itself); rmp/joint_limits leaves the joint out");
+  CHECK_THAT(warnings[3], Catch::StartsWith(path + ":24:5: warning: joint 'turret': upper inf: no bound on that side"));
+  // The unbounded joint still moves its child: a quarter turn takes the tip from +x to +y.
+  Kinematics kinematics(robot);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(robot.nq());
+  q[turret.q_index] = M_PI / 2;
+  q[lift.q_index] = 0.25;
+  kinematics.update(q, Eigen::VectorXd::Zero(robot.nv()));
+  CHECK((kinematics.linkPose(robot.linkIndex("tip")).t - Eigen::Vector3d(0.0, 0.3, 0.35)).norm() < 1e-12);
+}
+
+TEST_CASE("a limit bound that is not a number, or NaN, is refused at its line", "[robot][limits][errors]") {
+  const std::string xml = robotWith(std::string(kTwoLinks) + R"(  <link name="c"/>
+  <joint name="a" type="revolute">
+    <parent link="base"/><child link="arm"/><limit lower="nan" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <joint name="b" type="prismatic">
+    <parent link="base"/><child link="c"/><limit lower="-1" upper="1e400" effort="1" velocity="1"/>
+  </joint>
+)");
+  try {
+    RobotModel::fromUrdfString(xml, "nan.urdf");
+    FAIL("expected an error");
+  } catch (const RobotModelError& error) {
+    CHECK_THAT(error.what(), Catch::Contains("nan.urdf:7:45: error: joint 'a': <limit lower=\"nan\"> is not a number; "
+                                             "expected a finite number, or -inf / inf for no bound on that side"));
+    CHECK_THAT(error.what(), Catch::Contains("nan.urdf:10:43: error: joint 'b': <limit upper=\"1e400\"> is not a number"));
+  }
+}
+
+namespace {
+
+const std::string kGripper = "tests/robots/ros_ws/src/gripper_pkg/urdf/gripper.urdf";
+
+/// The gripper with ROS_PACKAGE_PATH and AMENT_PREFIX_PATH as given (unset when empty), restored afterwards.
+RobotModel gripperWith(const RobotLoadOptions& options, const std::string& ros_package_path = "",
+                       const std::string& ament_prefix_path = "") {
+  auto set = [](const char* name, const std::string& value) {
+    if (value.empty()) unsetenv(name);
+    else setenv(name, value.c_str(), 1);
+  };
+  set("ROS_PACKAGE_PATH", ros_package_path);
+  set("AMENT_PREFIX_PATH", ament_prefix_path);
+  RobotModel robot = RobotModel::fromUrdfFile(test::sourcePath(kGripper), options);
+  unsetenv("ROS_PACKAGE_PATH");
+  unsetenv("AMENT_PREFIX_PATH");
+  return robot;
+}
+
+}  // namespace
+
+TEST_CASE("package:// meshes resolve from --package-path, ROS_PACKAGE_PATH, AMENT_PREFIX_PATH and robot.packages",
+          "[robot][packages]") {
+  const std::string package = test::sourcePath("tests/robots/ros_ws/src/gripper_pkg");
+  const std::string palm = package + "/meshes/palm.stl", finger = package + "/meshes/finger.stl";
+  auto meshes = [](const RobotModel& robot) {
+    std::vector<std::string> paths;
+    for (const auto& body : robot.collisionBodies()) paths.push_back(body.mesh_path);
+    return paths;
+  };
+  const std::vector<std::string> expected = {palm, finger, finger};
+  RobotLoadOptions search;  // the workspace: the package is two levels down, found by its package.xml's <name>
+  search.package_paths = {test::sourcePath("tests/robots/ros_ws")};
+  CHECK(meshes(gripperWith(search)) == expected);
+  CHECK(meshes(gripperWith({}, "/nonexistent:" + test::sourcePath("tests/robots/ros_ws/src"))) == expected);
+  RobotLoadOptions named;
+  named.packages = {{"rmpkit_test_gripper", package}};
+  CHECK(meshes(gripperWith(named)) == expected);
+  // An ament install prefix: PREFIX/share/NAME.
+  const std::filesystem::path prefix = test::scratchPath("rmpkit_ament_prefix");
+  std::filesystem::remove_all(prefix);
+  std::filesystem::create_directories(prefix / "share" / "rmpkit_test_gripper" / "meshes");
+  for (const char* mesh : {"palm.stl", "finger.stl"})
+    std::filesystem::copy_file(package + "/meshes/" + mesh, prefix / "share" / "rmpkit_test_gripper" / "meshes" / mesh);
+  const std::string installed = (prefix / "share" / "rmpkit_test_gripper" / "meshes").string();
+  CHECK(meshes(gripperWith({}, "", "/nonexistent:" + prefix.string())) ==
+        std::vector<std::string>{installed + "/palm.stl", installed + "/finger.stl", installed + "/finger.stl"});
+  // The explicit folder comes first, then --package-path, then the environment.
+  CHECK(meshes(gripperWith(named, "", prefix.string())) == expected);
+}
+
+TEST_CASE("an unresolved package:// mesh keeps its URDF location and every place searched", "[robot][packages]") {
+  const RobotModel robot = gripperWith({});
+  const CollisionBody& palm = robot.collisionBodies()[0];
+  CHECK(palm.mesh_path.empty());
+  CHECK(palm.mesh_location == test::sourcePath(kGripper) + ":9:17");
+  CHECK(palm.mesh_searched == std::vector<std::string>{
+            "package 'rmpkit_test_gripper' was not found", "robot.packages: none given", "--package-path: none given",
+            "ROS_PACKAGE_PATH: not set", "AMENT_PREFIX_PATH: not set",
+            "a package is a folder named 'rmpkit_test_gripper' or with <name>rmpkit_test_gripper</name> in its "
+            "package.xml, the search folder itself or up to 3 levels below it; under an AMENT_PREFIX_PATH prefix, "
+            "PREFIX/share/rmpkit_test_gripper or a folder of PREFIX/share with that package.xml"});
+  RobotLoadOptions named;
+  named.packages = {{"rmpkit_test_gripper", "/tmp/elsewhere"}};
+  const std::string xml = robotWith("  <link name=\"base\">\n    <collision><geometry>"
+                                    "<mesh filename=\"package://rmpkit_test_gripper/meshes/none.stl\"/></geometry>"
+                                    "</collision>\n  </link>\n  <link name=\"b\"><collision><geometry>"
+                                    "<mesh filename=\"missing.stl\"/></geometry></collision></link>\n"
+                                    "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/><child link=\"b\"/></joint>\n");
+  const RobotModel inline_robot = RobotModel::fromUrdfString(xml, "/data/robot.urdf", named);
+  CHECK(inline_robot.collisionBodies()[0].mesh_location == "/data/robot.urdf:4:26");
+  CHECK(inline_robot.collisionBodies()[0].mesh_searched ==
+        std::vector<std::string>{"package 'rmpkit_test_gripper' is /tmp/elsewhere, which has no file 'meshes/none.stl'"});
+  CHECK(inline_robot.collisionBodies()[1].mesh_searched == std::vector<std::string>{"no file /data/missing.stl"});
 }

@@ -46,6 +46,8 @@ ConfigArguments parseArguments(const std::vector<std::string>& args, const std::
       parsed.load.overrides.push_back(value());
     } else if (arg.rfind("--set=", 0) == 0) {
       parsed.load.overrides.push_back(arg.substr(6));
+    } else if (arg == "--package-path") {
+      parsed.load.package_paths.push_back(value());
     } else if (arg == "--seed" && allow_run_flags) {
       parsed.load.seed = parseSeed(value());
     } else if (arg == "--out" && allow_out) {
@@ -71,10 +73,18 @@ void printDiagnostics(const ConfigError& error) {
   std::cerr << n << (n == 1 ? " error" : " errors") << "\n";
 }
 
+/// The robot's load warnings (a <limit> without bounds, ...) on stderr, one "file:line:col: warning: ..." a line.
+void printRobotWarnings(const Configuration& configuration) {
+  if (!configuration.robot) return;
+  for (const auto& warning : configuration.robot->warnings()) std::cerr << warning << "\n";
+}
+
 /// The one configuration of a describe or run command, or nothing after printing its errors.
 std::optional<Configuration> loadOrReport(const ConfigArguments& parsed) {
   try {
-    return loadConfiguration(parsed.files[0], parsed.load);
+    Configuration configuration = loadConfiguration(parsed.files[0], parsed.load);
+    printRobotWarnings(configuration);
+    return configuration;
   } catch (const ConfigError& error) {
     printDiagnostics(error);
     return std::nullopt;
@@ -90,12 +100,12 @@ std::string numberText(double value) {
 }  // namespace
 
 int runCheckCommand(const std::vector<std::string>& args) {
-  const std::string usage = "usage: rmpkit check FILE... [--set PATH=VALUE]...\n";
+  const std::string usage = "usage: rmpkit check FILE... [--set PATH=VALUE]... [--package-path DIR]...\n";
   const ConfigArguments parsed = parseArguments(args, usage, false, false);
   bool all_ok = true;
   for (const auto& file : parsed.files) {
     try {
-      loadConfiguration(file, parsed.load);
+      printRobotWarnings(loadConfiguration(file, parsed.load));
       std::cout << (parsed.files.size() > 1 ? file + ": ok" : std::string("ok")) << "\n";
     } catch (const ConfigError& error) {
       printDiagnostics(error);
@@ -106,7 +116,7 @@ int runCheckCommand(const std::vector<std::string>& args) {
 }
 
 int runDescribeCommand(const std::vector<std::string>& args) {
-  const std::string usage = "usage: rmpkit describe FILE [--set PATH=VALUE]...\n";
+  const std::string usage = "usage: rmpkit describe FILE [--set PATH=VALUE]... [--package-path DIR]...\n";
   const ConfigArguments parsed = parseArguments(args, usage, false, false);
   if (parsed.files.size() != 1) throw UsageError("describe takes one configuration file\n" + usage);
   std::optional<Configuration> loaded = loadOrReport(parsed);
@@ -156,7 +166,7 @@ int runDescribeCommand(const std::vector<std::string>& args) {
 
 int runRunCommand(const std::vector<std::string>& args) {
   const std::string usage =
-      "usage: rmpkit run FILE [--out DIR] [--set PATH=VALUE]... [--seed N] [--quiet]\n";
+      "usage: rmpkit run FILE [--out DIR] [--set PATH=VALUE]... [--seed N] [--quiet] [--package-path DIR]...\n";
   const ConfigArguments parsed = parseArguments(args, usage, true, true);
   if (parsed.files.size() != 1) throw UsageError("run takes one configuration file\n" + usage);
   std::optional<Configuration> loaded = loadOrReport(parsed);
@@ -198,6 +208,7 @@ namespace {
 
 constexpr const char* kStepUsage =
     "usage: rmpkit step FILE [--q v1,...] [--qd v1,...] [--t T] [--u v1,...] [--set PATH=VALUE]... [--seed N] [--json]\n"
+    "       [--package-path DIR]...\n"
     "  one control step of the configuration's controller at (q, qd, t): prints qdd (17 significant digits);\n"
     "  defaults: robot.q0, robot.qd0, t = 0, u_H from the input source; --json adds every leaf's status and\n"
     "  weight, u_H and the resolve report\n";

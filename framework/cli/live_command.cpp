@@ -27,7 +27,7 @@ const std::string kLiveUsage =
     "usage: rmpkit live FILE [--input keyboard|gamepad|browser] [--serve [ADDR:]PORT] [--display-rate HZ]\n"
     "                   [--rate HZ] [--duration S] [--out DIR] [--set PATH=VALUE]... [--seed N]\n"
     "                   [--safe missions_off|brake] [--brake-time S] [--max-overruns N] [--priority P]\n"
-    "                   [--no-realtime] [--quiet]\n"
+    "                   [--no-realtime] [--quiet] [--package-path DIR]...\n"
     "  runs the controller at the control rate (simulation.dt, or --rate) until Ctrl-C, --duration or the end of the\n"
     "  input; --input replaces the configuration's input source with the device; --serve shows the session in the\n"
     "  browser (127.0.0.1 unless ADDR is given) and makes the page the input device unless --input says otherwise\n"
@@ -43,6 +43,7 @@ extern "C" void onStopSignal(int) { g_stop.store(true, std::memory_order_relaxed
 struct LiveArguments {
   std::string file, out_dir, input;
   std::vector<std::string> overrides;
+  std::vector<std::string> package_paths;  ///< --package-path, for the URDF's package:// meshes
   std::optional<unsigned long long> seed;
   std::optional<double> rate;
   live::LiveOptions options;
@@ -96,6 +97,7 @@ long long integerArgument(const std::string& option, const std::string& text, lo
 bool valueOption(LiveArguments& parsed, const std::string& arg, const std::string& value) {
   live::LiveOptions& o = parsed.options;
   if (arg == "--set") parsed.overrides.push_back(value);
+  else if (arg == "--package-path") parsed.package_paths.push_back(value);
   else if (arg == "--out") parsed.out_dir = value;
   else if (arg == "--rate") parsed.rate = numberArgument(arg, value, 1.0, 20000.0);
   else if (arg == "--duration") o.duration = numberArgument(arg, value, 0.0, 1e7);
@@ -238,6 +240,7 @@ int runLiveCommand(const std::vector<std::string>& args) {
   LoadOptions load;
   load.overrides = sessionOverrides(parsed);
   load.seed = parsed.seed;
+  load.package_paths = parsed.package_paths;
   std::optional<Configuration> loaded;
   try {
     loaded = loadConfiguration(parsed.file, load);

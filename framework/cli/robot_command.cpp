@@ -15,8 +15,10 @@ namespace rmpkit::cli {
 namespace {
 
 constexpr const char* kRobotUsage =
-    "usage: rmpkit robot URDF [--floating-base]\n"
-    "       rmpkit robot URDF --frame F --q v1,v2,... [--qd v1,v2,...] [--json] [--floating-base]\n";
+    "usage: rmpkit robot URDF [--floating-base] [--package-path DIR]...\n"
+    "       rmpkit robot URDF --frame F --q v1,v2,... [--qd v1,v2,...] [--json] [--floating-base]\n"
+    "  --package-path DIR: a folder holding ROS packages for package:// meshes (searched before ROS_PACKAGE_PATH\n"
+    "  and AMENT_PREFIX_PATH)\n";
 
 std::string number(double value, const char* format = "%.6g") {
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
@@ -34,8 +36,12 @@ std::string vectorText(const Eigen::Vector3d& v) {
 std::string limitsText(const Joint& joint) {
   const char* unit = joint.type == JointType::Prismatic ? "m" : "rad";
   std::string text;
-  if (joint.type == JointType::Revolute || joint.type == JointType::Prismatic)
+  if (joint.type == JointType::Revolute || joint.type == JointType::Prismatic || joint.limits.lower != joint.urdf_limits.lower ||
+      joint.limits.upper != joint.urdf_limits.upper)
     text += "  limits [" + number(joint.limits.lower) + ", " + number(joint.limits.upper) + "] " + unit;
+  if (joint.limits.lower != joint.urdf_limits.lower || joint.limits.upper != joint.urdf_limits.upper)
+    text += " (URDF [" + number(joint.urdf_limits.lower) + ", " + number(joint.urdf_limits.upper) +
+            "], narrowed by its mimic joints)";
   if (std::isfinite(joint.limits.velocity))
     text += "  |v| <= " + number(joint.limits.velocity) + " " + unit + "/s";
   return text;
@@ -61,6 +67,9 @@ void listRobot(const RobotModel& model) {
       std::cout << "  axis " << vectorText(joint.axis);
     std::cout << limitsText(joint);
     if (joint.nq > 0) std::cout << "  q[" << joint.q_index << "] v[" << joint.v_index << "]";
+    if (joint.isMimic())
+      std::cout << "  mimic: q = " << number(joint.mimic_multiplier) << " * " << model.joints()[joint.mimic_of].name
+                << " + " << number(joint.mimic_offset) << " (no coordinate of its own)";
     std::cout << "\n";
   }
   std::cout << "frames (" << model.links().size() << "): every link is a frame:";
@@ -79,7 +88,9 @@ void listRobot(const RobotModel& model) {
       case CollisionBody::Shape::Box: std::cout << " size " << vectorText(body.box_size) << " m"; break;
       case CollisionBody::Shape::Mesh:
         std::cout << " '" << body.mesh_filename << "'"
-                  << (body.mesh_path.empty() ? " (unresolved)" : " -> " + body.mesh_path);
+                  << (body.mesh_path.empty() ? " (unresolved" + (body.mesh_location.empty() ? "" : ", " + body.mesh_location) +
+                                                   "; --package-path DIR names a folder of packages)"
+                                             : " -> " + body.mesh_path);
         break;
     }
     std::cout << "  at " << vectorText(body.origin.t) << "\n";
@@ -149,6 +160,7 @@ std::vector<double> parseNumberList(const std::string& option, const std::string
 int runRobotCommand(const std::vector<std::string>& args) {
   std::optional<std::string> urdf, frame, q_text, qd_text;
   bool json = false, floating_base = false;
+  std::vector<std::string> package_paths;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     auto value = [&]() -> std::string {
@@ -168,6 +180,8 @@ int runRobotCommand(const std::vector<std::string>& args) {
       json = true;
     } else if (arg == "--floating-base") {
       floating_base = true;
+    } else if (arg == "--package-path") {
+      package_paths.push_back(value());
     } else if (!arg.empty() && arg[0] == '-' && arg.size() > 1 && !std::isdigit(static_cast<unsigned char>(arg[1]))) {
       throw UsageError("unknown option '" + arg + "'\n" + kRobotUsage);
     } else if (!urdf) {
@@ -179,7 +193,9 @@ int runRobotCommand(const std::vector<std::string>& args) {
   if (!urdf) throw UsageError(std::string("missing URDF file\n") + kRobotUsage);
   RobotLoadOptions options;
   options.floating_base = floating_base;
+  options.package_paths = package_paths;
   const RobotModel model = RobotModel::fromUrdfFile(*urdf, options);
+  for (const auto& warning : model.warnings()) std::cerr << warning << "\n";
   if (!frame) {
     if (q_text || qd_text || json) throw UsageError("--q, --qd and --json need --frame F\n" + std::string(kRobotUsage));
     listRobot(model);

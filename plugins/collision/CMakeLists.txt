@@ -11,7 +11,7 @@ target_include_directories(rmpkit_collision_map PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 
 rmpkit_add_plugin(collision
   SOURCES plugin.cpp
-  TESTS test_collision.cpp test_collision_loop.cpp test_fcl_distance.cpp test_pair_planning.cpp
+  TESTS test_collision.cpp test_collision_loop.cpp test_fcl_distance.cpp test_pair_planning.cpp test_package_meshes.cpp
   LINK_LIBRARIES rmpkit_collision_map)
 if(TARGET test_collision)
   target_link_libraries(test_collision PRIVATE rmpkit_collision_map)

@@ -9,6 +9,20 @@
 namespace rmpkit::collision {
 namespace {
 
+/// The error for a mesh body whose file was not found: the <mesh> element's location and every place searched.
+ParameterError unresolvedMesh(const CollisionBody& body, const std::string& link) {
+  std::string searched;
+  for (const auto& place : body.mesh_searched) searched += (searched.empty() ? "" : "; ") + place;
+  const std::string where = body.mesh_location.empty() ? "" : " (" + body.mesh_location + ")";
+  const bool package = body.mesh_filename.rfind("package://", 0) == 0;
+  return ParameterError("", "collision body '" + body.name + "' of link '" + link + "': mesh '" + body.mesh_filename +
+                                "'" + where + " cannot be found: " + searched,
+                        std::string(package ? "give the package's folder with --package-path DIR or robot.packages, "
+                                              "or replace"
+                                            : "replace") +
+                            " the link's bodies by primitives in robot.collision_bodies");
+}
+
 Shape shapeOfBody(const CollisionBody& body, CylinderAs cylinders, const std::string& link) {
   Shape shape;
   shape.origin = body.origin;
@@ -28,10 +42,7 @@ Shape shapeOfBody(const CollisionBody& body, CylinderAs cylinders, const std::st
       break;
     case CollisionBody::Shape::Mesh: {
       shape.kind = Shape::Kind::Mesh;
-      if (body.mesh_path.empty())
-        throw ParameterError("", "collision body '" + body.name + "' of link '" + link + "': mesh '" +
-                                     body.mesh_filename + "' cannot be resolved to a file",
-                             "replace the link's bodies by primitives in robot.collision_bodies");
+      if (body.mesh_path.empty()) throw unresolvedMesh(body, link);
       try {
         shape.mesh = std::make_shared<const TriangleMesh>(loadMesh(body.mesh_path, body.mesh_scale));
       } catch (const MeshError& problem) {

@@ -20,11 +20,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include <rmpkit/kinematics.hpp>
 #include <rmpkit/plugin_helpers.hpp>
 
 namespace rmpkit::plugins {
+
+bool hasGuardableRange(const Joint& joint) {
+  return !joint.isMimic() && (joint.type == JointType::Revolute || joint.type == JointType::Prismatic) &&
+         std::isfinite(joint.limits.lower) && std::isfinite(joint.limits.upper) && joint.limits.lower < joint.limits.upper;
+}
 
 JointLimitTerms jointLimitTerms(double q, double qd, double lower, double upper, double sigma, double margin) {
   const double range = upper - lower;
@@ -73,7 +79,7 @@ ProximityTerms proximityTerms(double q, double lower, double upper, double zone,
 }
 
 void JointLimits::Settings::declare(ParamFields<Settings>& f) {
-  f.list("joints", &Settings::joints, "bounded joints to guard; empty: every revolute and prismatic joint");
+  f.list("joints", &Settings::joints, "bounded joints to guard; empty: every revolute and prismatic joint with finite limits, lower < upper");
   f.number("metric", &Settings::metric, "metric scale λ", "").min(0, true);
   f.number("sigma", &Settings::sigma, "speed scale σ of the velocity gates α_l, α_u", "rad/s or m/s").min(0, true);
   f.number("nu_p", &Settings::nu_p, "gain ν_p of the pull towards the rest position", "1/s^2").min(0);
@@ -100,7 +106,7 @@ JointLimits::JointLimits(const PluginContext& context) : settings_(ParamFields<S
   const bool all = names.empty();
   if (all)
     for (const auto& joint : robot.joints())
-      if (joint.type == JointType::Revolute || joint.type == JointType::Prismatic) names.push_back(joint.name);
+      if (hasGuardableRange(joint)) names.push_back(joint.name);
   if (names.empty()) throw ParameterError("joints", "robot '" + robot.name() + "' has no bounded joint to guard");
   for (std::size_t k = 0; k < names.size(); ++k) {
     const Joint& joint = requireJoint(robot, names[k], "joints", static_cast<int>(k));
@@ -108,6 +114,18 @@ JointLimits::JointLimits(const PluginContext& context) : settings_(ParamFields<S
       throw ParameterError("joints", "joint '" + names[k] + "' is " + jointTypeName(joint.type) +
                                          " and has no position limits; expected revolute or prismatic joints",
                            "", static_cast<int>(k));
+    if (joint.isMimic())
+      throw ParameterError("joints", "joint '" + names[k] + "' is a mimic joint of '" +
+                                         robot.joints()[joint.mimic_of].name + "' and has no coordinate of its own; its "
+                                         "limits already narrow its master's, guard the master",
+                           "", static_cast<int>(k));
+    if (!hasGuardableRange(joint)) {
+      std::ostringstream range;
+      range << "[" << joint.limits.lower << ", " << joint.limits.upper << "]";
+      throw ParameterError("joints", "joint '" + names[k] + "' has the range " + range.str() +
+                                         "; expected finite limits with lower < upper to guard",
+                           "", static_cast<int>(k));
+    }
     guarded_.push_back(Guarded{joint.q_index, joint.v_index, joint.limits.lower, joint.limits.upper,
                                0.5 * (joint.limits.lower + joint.limits.upper)});
   }

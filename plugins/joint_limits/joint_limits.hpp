@@ -6,6 +6,7 @@
 
 #include <rmpkit/param_fields.hpp>
 #include <rmpkit/plugin.hpp>
+#include <rmpkit/robot_model.hpp>
 
 namespace rmpkit::plugins {
 
@@ -15,6 +16,9 @@ struct JointLimitTerms {
   double da_dq = 0.0;
   double da_dqd = 0.0;
 };
+
+/// Whether a joint has a range to guard: revolute or prismatic, not a mimic joint, finite limits, lower < upper.
+bool hasGuardableRange(const Joint& joint);
 
 /// a, ∂a/∂q, ∂a/∂q̇ for one joint at (q, q̇) with limits [lower, upper], speed scale sigma, clamp margin.
 JointLimitTerms jointLimitTerms(double q, double qd, double lower, double upper, double sigma, double margin);
@@ -34,7 +38,7 @@ class JointLimits : public LeafPolicy {
  public:
   /// The parameters, each declared once (declare()) with its default as the initialiser.
   struct Settings {
-    std::vector<std::string> joints;  ///< empty: every revolute and prismatic joint
+    std::vector<std::string> joints;  ///< empty: every revolute and prismatic joint with a finite range
     double metric = 0.1;              ///< λ
     double sigma = 0.3;               ///< σ of the velocity gates (rad/s or m/s)
     double nu_p = 0.0;                ///< ν_p, pull towards the rest position (1/s²)

@@ -196,3 +196,15 @@ TEST_CASE("with rmp/joint_limits the Panda stays inside its limits when a postur
   CHECK(violations("1.0", "{metric: 1.0, nu_p: 1.0}") == 0);
   CHECK(violations("10.0", "{}") == 0);  // the defaults hold even a pull 100 times stronger
 }
+
+TEST_CASE("rmp/joint_limits guards only joints with a finite range and names the others", "[joint_limits][limits]") {
+  const auto robot = std::make_shared<const RobotModel>(
+      RobotModel::fromUrdfFile(test::sourcePath("tests/robots/limits_left_out.urdf")));
+  // wheel reads [0, 0] and turret [-inf, inf]: by default only lift, [0, 0.4], is guarded (one rest value).
+  CHECK(limitsFor(robot, "{rest: [0.2]}") != nullptr);
+  REQUIRE_THROWS_WITH(limitsFor(robot, "{rest: [0.2, 0]}"), "got 2 values, expected 1 (one per guarded joint)");
+  REQUIRE_THROWS_WITH(limitsFor(robot, "{joints: [wheel]}"),
+                      "joint 'wheel' has the range [0, 0]; expected finite limits with lower < upper to guard");
+  REQUIRE_THROWS_WITH(limitsFor(robot, "{joints: [lift, turret]}"),
+                      "joint 'turret' has the range [-inf, inf]; expected finite limits with lower < upper to guard");
+}

@@ -69,7 +69,7 @@ Configuration build(const std::string& yaml, const std::string& source, const st
       reader.error(root, required, "", "", std::string("missing required section '") + required + "'");
   readSeed(reader, root, options, configuration);
   readPlugins(reader, root, options, configuration);
-  readRobot(reader, root, configuration);
+  readRobot(reader, root, options, configuration);
   const int space_dim = readSpace(reader, root, configuration);
   const TreeOptions tree_options = readSimulation(reader, root, configuration);  // before the tree: it holds its options
   readOutputs(reader, root, configuration);

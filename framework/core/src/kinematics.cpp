@@ -1,6 +1,19 @@
 #include "rmpkit/kinematics.hpp"
 
 namespace rmpkit {
+namespace {
+
+/// A one-coordinate joint's position: its coordinate, or m q_master + offset for a mimic joint (rad or m).
+double jointPosition(const Joint& joint, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  return joint.isMimic() ? joint.mimic_multiplier * q[joint.q_index] + joint.mimic_offset : q[joint.q_index];
+}
+
+/// A one-coordinate joint's rate: its velocity coordinate, times m for a mimic joint (rad/s or m/s).
+double jointRate(const Joint& joint, const Eigen::Ref<const Eigen::VectorXd>& v) {
+  return joint.rateScale() * v[joint.v_index];
+}
+
+}  // namespace
 
 Kinematics::Kinematics(const RobotModel& model)
     : model_(&model),
@@ -39,7 +52,7 @@ void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen:
         break;
       case JointType::Revolute:
       case JointType::Continuous: {
-        const double angle = q[joint.q_index], rate = v[joint.v_index];
+        const double angle = jointPosition(joint, q), rate = jointRate(joint, v);
         pose_[C].R = frame.R * Eigen::AngleAxisd(angle, joint.axis).toRotationMatrix();
         pose_[C].t = frame.t;
         axis_[j] = frame.R * joint.axis;
@@ -50,7 +63,7 @@ void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen:
       case JointType::Prismatic:
         axis_[j] = frame.R * joint.axis;
         pose_[C].R = frame.R;
-        pose_[C].t = frame.t + axis_[j] * q[joint.q_index];
+        pose_[C].t = frame.t + axis_[j] * jointPosition(joint, q);
         wC = wP;
         alpha_[C] = alpha_[P];
         break;
@@ -70,7 +83,7 @@ void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen:
     vel_[C] = vel_[P] + wP_x_r;
     acc_[C] = acc_[P] + alpha_[P].cross(r) + wP.cross(wP_x_r);
     if (joint.type == JointType::Prismatic) {
-      const Eigen::Vector3d slide = axis_[j] * v[joint.v_index];
+      const Eigen::Vector3d slide = axis_[j] * jointRate(joint, v);
       vel_[C] += slide;
       acc_[C] += 2.0 * wP.cross(slide);  // Coriolis term of a slide on a rotating parent
     } else if (joint.type == JointType::Floating) {
@@ -94,11 +107,11 @@ void Kinematics::pointJacobian(int link, const Eigen::Vector3d& offset, Eigen::R
     const int c = joint.v_index;
     switch (joint.type) {
       case JointType::Revolute:
-      case JointType::Continuous:
-        J.col(c) = axis_[j].cross(p - pose_[joint.child_link].t);
+      case JointType::Continuous:  // += : a mimic joint adds m times its column to its master's
+        J.col(c) += joint.rateScale() * axis_[j].cross(p - pose_[joint.child_link].t);
         break;
       case JointType::Prismatic:
-        J.col(c) = axis_[j];
+        J.col(c) += joint.rateScale() * axis_[j];
         break;
       case JointType::Floating: {
         const Pose& child = pose_[joint.child_link];
@@ -125,7 +138,7 @@ void Kinematics::angularJacobian(int link, Eigen::Ref<Eigen::MatrixXd> J) const 
     const Joint& joint = joints[j];
     const int c = joint.v_index;
     if (joint.type == JointType::Revolute || joint.type == JointType::Continuous) {
-      J.col(c) = axis_[j];
+      J.col(c) += joint.rateScale() * axis_[j];
     } else if (joint.type == JointType::Floating) {
       J.middleCols<3>(c + 3) = pose_[joint.child_link].R;
     }

@@ -2,18 +2,24 @@
 // urdfdom for the model itself, with its console output captured into our messages.
 #include "rmpkit/robot_model.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
+
+#include "package_resolver.hpp"
 
 namespace rmpkit {
 
@@ -66,8 +72,21 @@ std::string whereIs(const std::string& source, const TiXmlElement* element) {
   return source + ":" + std::to_string(element->Row()) + ":" + std::to_string(element->Column()) + ": error: ";
 }
 
-/// Every <link> named and named once; the names in file order.
+/// "file:row:col" of each <collision> of a link (of its <geometry>'s first child where there is one), in file order.
+std::vector<std::string> collisionLocations(const TiXmlElement* link, const std::string& source) {
+  std::vector<std::string> locations;
+  for (const TiXmlElement* collision = link->FirstChildElement("collision"); collision;
+       collision = collision->NextSiblingElement("collision")) {
+    const TiXmlElement* geometry = collision->FirstChildElement("geometry");
+    const TiXmlElement* shape = geometry && geometry->FirstChildElement() ? geometry->FirstChildElement() : collision;
+    locations.push_back(source + ":" + std::to_string(shape->Row()) + ":" + std::to_string(shape->Column()));
+  }
+  return locations;
+}
+
+/// Every <link> named and named once; the names in file order; each link's collision locations.
 std::vector<std::string> checkLinks(const TiXmlElement* robot, const std::string& source, std::set<std::string>& names,
+                                    std::map<std::string, std::vector<std::string>>& collision_locations,
                                     std::vector<std::string>& errors) {
   std::vector<std::string> list;
   for (const TiXmlElement* link = robot->FirstChildElement("link"); link; link = link->NextSiblingElement("link")) {
@@ -76,6 +95,7 @@ std::vector<std::string> checkLinks(const TiXmlElement* robot, const std::string
       errors.push_back(whereIs(source, link) + "a <link> has no name");
       continue;
     }
+    collision_locations[name] = collisionLocations(link, source);
     if (!names.insert(name).second)
       errors.push_back(whereIs(source, link) + "link '" + name + "' is defined twice");
     else
@@ -116,22 +136,101 @@ void checkJointLinks(const TiXmlElement* joint, const std::string& name, const s
   }
 }
 
-/// A revolute or prismatic joint's <limit>: present, with finite lower < upper.
-void checkJointLimit(const TiXmlElement* joint, const std::string& name, const std::string& type,
-                     const std::string& source, std::vector<std::string>& errors) {
-  const TiXmlElement* limit = joint->FirstChildElement("limit");
-  double lower = 0.0, upper = 0.0;
-  if (limit == nullptr) {
-    errors.push_back(whereIs(source, joint) + "joint '" + name + "' is " + type + " but has no <limit>; expected "
-                     "<limit lower=\"...\" upper=\"...\" effort=\"...\" velocity=\"...\"/>");
-  } else if (!readNumber(limit, "lower", &lower) || !readNumber(limit, "upper", &upper)) {
-    errors.push_back(whereIs(source, limit) + "joint '" + name + "': <limit> needs finite 'lower' and 'upper'");
-  } else if (!(lower < upper)) {
-    std::ostringstream message;
-    message << whereIs(source, limit) << "joint '" << name << "': limit lower " << lower << " is not below upper "
-            << upper;
-    errors.push_back(message.str());
+/// How a <limit> bound's text reads.
+enum class BoundText { Missing, Finite, Infinite, NotANumber };
+
+/// A <limit> bound: a finite number, or -inf / inf / ±infinity (any case) for no bound on that side.
+BoundText readBound(const TiXmlElement* limit, const char* attribute, double* value) {
+  const char* text = limit->Attribute(attribute);
+  if (text == nullptr) return BoundText::Missing;
+  std::string word;
+  for (const char* c = text; *c; ++c)
+    if (!std::isspace(static_cast<unsigned char>(*c))) word += static_cast<char>(std::tolower(static_cast<unsigned char>(*c)));
+  const bool negative = !word.empty() && word[0] == '-';
+  const std::string magnitude = (!word.empty() && (word[0] == '-' || word[0] == '+')) ? word.substr(1) : word;
+  if (magnitude == "inf" || magnitude == "infinity") {
+    *value = negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    return BoundText::Infinite;
   }
+  return readNumber(limit, attribute, value) ? BoundText::Finite : BoundText::NotANumber;
+}
+
+/// "file:row:col: warning: " of an element.
+std::string warningAt(const std::string& source, const TiXmlElement* element) {
+  return source + ":" + std::to_string(element->Row()) + ":" + std::to_string(element->Column()) + ": warning: ";
+}
+
+/// What precheckUrdf finds: errors, warnings, and the position limits of revolute and prismatic joints as rmpkit
+/// reads them (a missing bound 0 as urdfdom reads it, ±inf where written), by joint name.
+struct UrdfCheck {
+  std::vector<std::string> errors;
+  std::vector<std::string> warnings;
+  std::map<std::string, std::pair<double, double>> position_limits;
+  std::map<std::string, std::vector<std::string>> collision_locations;  ///< per link, "file:line:col" per <collision>
+  bool rewritten = false;  ///< infinite bounds were replaced by 0 for urdfdom, which refuses them
+};
+
+/// The warning for bounds left out: urdfdom (so MoveIt and Pinocchio) reads them as 0.
+std::string missingBoundsWarning(const std::string& name, bool lower_missing, bool upper_missing, double lower,
+                                 double upper) {
+  std::ostringstream text;
+  text << "joint '" << name << "': <limit> has no "
+       << (lower_missing && upper_missing ? "'lower' and no 'upper'" : lower_missing ? "'lower'" : "'upper'")
+       << "; read as 0, as urdfdom reads it for MoveIt and Pinocchio: the range is [" << lower << ", " << upper << "]";
+  if (lower == upper)
+    text << ", so the joint cannot move (MoveIt holds it there; rmp/joint_limits leaves it out); give 'lower' and "
+            "'upper', or type=\"continuous\" for a joint that turns freely";
+  return text.str();
+}
+
+/// A revolute or prismatic joint's <limit>: present, each bound a number or ±inf (urdfdom's 0 when missing, with a
+/// warning), lower <= upper. Infinite bounds are replaced by 0 in the document for urdfdom, which refuses them.
+void checkJointLimit(TiXmlElement* joint, const std::string& name, const std::string& type, const std::string& source,
+                     UrdfCheck& check) {
+  TiXmlElement* limit = joint->FirstChildElement("limit");
+  if (limit == nullptr) {
+    check.errors.push_back(whereIs(source, joint) + "joint '" + name + "' is " + type + " but has no <limit>; expected "
+                           "<limit lower=\"...\" upper=\"...\" effort=\"...\" velocity=\"...\"/>");
+    return;
+  }
+  double bounds[2] = {0.0, 0.0};
+  BoundText kinds[2] = {BoundText::Missing, BoundText::Missing};
+  const char* attributes[2] = {"lower", "upper"};
+  bool valid = true;
+  for (int side = 0; side < 2; ++side) {
+    kinds[side] = readBound(limit, attributes[side], &bounds[side]);
+    if (kinds[side] == BoundText::NotANumber) {
+      check.errors.push_back(whereIs(source, limit) + "joint '" + name + "': <limit " + attributes[side] + "=\"" +
+                             limit->Attribute(attributes[side]) + "\"> is not a number; expected a finite number, or "
+                             "-inf / inf for no bound on that side");
+      valid = false;
+    }
+  }
+  if (!valid) return;
+  if (!(bounds[0] <= bounds[1])) {
+    std::ostringstream message;
+    message << whereIs(source, limit) << "joint '" << name << "': limit lower " << bounds[0]
+            << " is not below upper " << bounds[1];
+    check.errors.push_back(message.str());
+    return;
+  }
+  const bool lower_missing = kinds[0] == BoundText::Missing, upper_missing = kinds[1] == BoundText::Missing;
+  if (lower_missing || upper_missing)
+    check.warnings.push_back(warningAt(source, limit) +
+                             missingBoundsWarning(name, lower_missing, upper_missing, bounds[0], bounds[1]));
+  else if (bounds[0] == bounds[1])
+    check.warnings.push_back(warningAt(source, limit) + "joint '" + name + "': lower and upper are equal, so the "
+                             "joint cannot move (MoveIt holds it there; rmp/joint_limits leaves it out)");
+  for (int side = 0; side < 2; ++side) {
+    if (kinds[side] != BoundText::Infinite) continue;
+    check.warnings.push_back(warningAt(source, limit) + "joint '" + name + "': " + attributes[side] + " " +
+                             (bounds[side] < 0 ? "-inf" : "inf") + ": no bound on that side (ROS 1's urdfdom reads "
+                             "it so for MoveIt and Pinocchio; Debian's urdfdom refuses it, so rmpkit reads it itself); "
+                             "rmp/joint_limits leaves the joint out");
+    limit->SetAttribute(attributes[side], "0");
+    check.rewritten = true;
+  }
+  check.position_limits[name] = {bounds[0], bounds[1]};
 }
 
 /// A moving joint's <axis>, if given: a non-zero vector of 3 finite numbers.
@@ -148,9 +247,10 @@ void checkJointAxis(const TiXmlElement* joint, const std::string& name, const st
                      "' is not a non-zero vector of 3 numbers");
 }
 
-/// One <joint>: named once, of a supported type, its links, no mimic, its limit and axis.
-void checkJoint(const TiXmlElement* joint, const std::string& source, std::set<std::string>& joint_names,
-                LinkIndex& links, std::vector<std::string>& errors) {
+/// One <joint>: named once, of a supported type, its links, its limit and axis.
+void checkJoint(TiXmlElement* joint, const std::string& source, std::set<std::string>& joint_names, LinkIndex& links,
+                UrdfCheck& check) {
+  std::vector<std::string>& errors = check.errors;
   static const std::set<std::string> kSupported = {"revolute", "continuous", "prismatic", "fixed", "floating"};
   const char* name_attr = joint->Attribute("name");
   const std::string name = name_attr ? name_attr : "";
@@ -168,36 +268,121 @@ void checkJoint(const TiXmlElement* joint, const std::string& source, std::set<s
     errors.push_back(whereIs(source, joint) + "joint '" + name + "': unknown type '" + type +
                      "'; expected revolute, continuous, prismatic, fixed or floating");
   checkJointLinks(joint, name, source, links, errors);
-  if (joint->FirstChildElement("mimic") != nullptr)
-    errors.push_back(whereIs(source, joint->FirstChildElement("mimic")) + "joint '" + name +
-                     "': <mimic> joints are not supported");
-  if (type == "revolute" || type == "prismatic") checkJointLimit(joint, name, type, source, errors);
+  if (type == "revolute" || type == "prismatic") checkJointLimit(joint, name, type, source, check);
   if (type == "revolute" || type == "continuous" || type == "prismatic") checkJointAxis(joint, name, source, errors);
 }
 
-/// Checks the URDF text for the problems users make most, each with its line and column.
-std::vector<std::string> precheckUrdf(const std::string& xml, const std::string& source) {
-  std::vector<std::string> errors;
+bool isMovingType(const std::string& type) { return type == "revolute" || type == "continuous" || type == "prismatic"; }
+
+/// One <mimic> of joint name: it follows an existing moving joint that has its own coordinate, multiplier non-zero
+/// and offset finite. types: every joint's type by name; mimics: the joints that have a <mimic>.
+void checkMimic(const TiXmlElement* joint, const TiXmlElement* mimic, const std::map<std::string, std::string>& types,
+                const std::set<std::string>& mimics, const std::string& source, std::vector<std::string>& errors) {
+  const std::string name = joint->Attribute("name");
+  const std::string type = types.at(name);
+  const std::string at = whereIs(source, mimic) + "joint '" + name + "': <mimic";
+  if (!isMovingType(type))
+    errors.push_back(at + "> on a " + type + " joint; expected a revolute, continuous or prismatic joint");
+  const char* master = mimic->Attribute("joint");
+  if (master == nullptr || *master == '\0') {
+    errors.push_back(at + "> has no joint=\"...\"; expected the name of the joint it follows");
+  } else if (types.count(master) == 0) {
+    std::vector<std::string> names;
+    for (const auto& [other, kind] : types) names.push_back(other);
+    errors.push_back(at + " joint=\"" + master + "\">: there is no joint '" + master + "'" +
+                     suggestionNote(master, names, "the joints"));
+  } else if (master == name) {
+    errors.push_back(at + " joint=\"" + master + "\">: a joint cannot follow itself");
+  } else if (mimics.count(master) != 0) {
+    errors.push_back(at + " joint=\"" + master + "\">: '" + master + "' is itself a mimic joint; expected a joint "
+                     "with its own coordinate (chains of mimic joints are not supported: let both follow the first)");
+  } else if (!isMovingType(types.at(master))) {
+    errors.push_back(at + " joint=\"" + master + "\">: '" + master + "' is " + types.at(master) +
+                     "; expected a revolute, continuous or prismatic joint to follow");
+  }
+  double value = 0.0;
+  if (mimic->Attribute("multiplier") != nullptr && (!readNumber(mimic, "multiplier", &value) || value == 0.0))
+    errors.push_back(at + " multiplier=\"" + mimic->Attribute("multiplier") + "\">: expected a finite non-zero number "
+                     "(a joint that does not move is a fixed joint)");
+  if (mimic->Attribute("offset") != nullptr && !readNumber(mimic, "offset", &value))
+    errors.push_back(at + " offset=\"" + mimic->Attribute("offset") + "\">: expected a finite number");
+}
+
+/// Every <mimic> of the robot, once all joints are known (a mimic may name a joint further down the file).
+void checkMimics(const TiXmlElement* robot, const std::string& source, std::vector<std::string>& errors) {
+  std::map<std::string, std::string> types;
+  std::set<std::string> mimics;
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint; joint = joint->NextSiblingElement("joint")) {
+    const char* name = joint->Attribute("name");
+    const char* type = joint->Attribute("type");
+    if (name == nullptr || *name == '\0') continue;
+    types.emplace(name, type ? type : "");
+    if (joint->FirstChildElement("mimic") != nullptr) mimics.insert(name);
+  }
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint; joint = joint->NextSiblingElement("joint"))
+    if (const TiXmlElement* mimic = joint->FirstChildElement("mimic"); mimic && joint->Attribute("name") &&
+                                                                       *joint->Attribute("name") != '\0')
+      checkMimic(joint, mimic, types, mimics, source, errors);
+}
+
+/// The first element below element (depth first) in the xacro namespace ("xacro:..."), or null.
+const TiXmlElement* firstXacroElement(const TiXmlElement* element) {
+  for (const TiXmlElement* child = element->FirstChildElement(); child; child = child->NextSiblingElement()) {
+    if (std::string(child->Value()).rfind("xacro:", 0) == 0) return child;
+    if (const TiXmlElement* found = firstXacroElement(child)) return found;
+  }
+  return nullptr;
+}
+
+/// What to do with a xacro file: expand it with ROS's xacro, which Debian does not package.
+std::string xacroAdvice(const std::string& source) {
+  return "rmpkit reads URDF, not xacro macros; expand it first: xacro " + source +
+         " > model.urdf (xacro comes with ROS, e.g. ros-humble-xacro; Debian has no package of it), then load model.urdf";
+}
+
+/// A xacro document (xmlns:xacro on <robot>, or an element xacro:...) as one error at its first sign.
+std::optional<std::string> xacroProblem(const TiXmlElement* robot, const std::string& source) {
+  if (robot->Attribute("xmlns:xacro") != nullptr)
+    return whereIs(source, robot) + "this is a xacro file (<robot xmlns:xacro=...>); " + xacroAdvice(source);
+  if (const TiXmlElement* element = firstXacroElement(robot))
+    return whereIs(source, element) + "this is a xacro file (<" + element->Value() + ">); " + xacroAdvice(source);
+  return std::nullopt;
+}
+
+/// Checks the URDF text for the problems users make most, each with its line and column; the text urdfdom is to
+/// parse (infinite bounds replaced) in *urdfdom_xml when the check rewrote it.
+UrdfCheck precheckUrdf(const std::string& xml, const std::string& source, std::string* urdfdom_xml) {
+  UrdfCheck check;
   TiXmlDocument document;
   document.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (document.Error()) {
-    errors.push_back(source + ":" + std::to_string(document.ErrorRow()) + ":" +
-                     std::to_string(document.ErrorCol()) + ": error: malformed XML: " + document.ErrorDesc());
-    return errors;
+    check.errors.push_back(source + ":" + std::to_string(document.ErrorRow()) + ":" +
+                           std::to_string(document.ErrorCol()) + ": error: malformed XML: " + document.ErrorDesc());
+    return check;
   }
-  const TiXmlElement* robot = document.RootElement();
+  TiXmlElement* robot = document.RootElement();
   if (robot == nullptr || std::string(robot->Value()) != "robot") {
-    errors.push_back(source + ":1:1: error: the root element is " +
-                     (robot ? "<" + std::string(robot->Value()) + ">" : std::string("missing")) +
-                     ", expected <robot>");
-    return errors;
+    check.errors.push_back(source + ":1:1: error: the root element is " +
+                           (robot ? "<" + std::string(robot->Value()) + ">" : std::string("missing")) +
+                           ", expected <robot>");
+    return check;
+  }
+  if (auto problem = xacroProblem(robot, source)) {
+    check.errors.push_back(*problem);
+    return check;
   }
   LinkIndex links;
-  links.list = checkLinks(robot, source, links.names, errors);
+  links.list = checkLinks(robot, source, links.names, check.collision_locations, check.errors);
   std::set<std::string> joint_names;
-  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint; joint = joint->NextSiblingElement("joint"))
-    checkJoint(joint, source, joint_names, links, errors);
-  return errors;
+  for (TiXmlElement* joint = robot->FirstChildElement("joint"); joint; joint = joint->NextSiblingElement("joint"))
+    checkJoint(joint, source, joint_names, links, check);
+  checkMimics(robot, source, check.errors);
+  if (check.rewritten) {
+    TiXmlPrinter printer;
+    document.Accept(&printer);
+    *urdfdom_xml = printer.CStr();
+  }
+  return check;
 }
 
 Pose toPose(const urdf::Pose& pose) {
@@ -208,20 +393,17 @@ Pose toPose(const urdf::Pose& pose) {
   return result;
 }
 
-std::string resolveMeshPath(const std::string& filename, const std::string& source_file) {
-  std::string path = filename;
-  if (path.rfind("file://", 0) == 0) path = path.substr(7);
-  if (path.rfind("package://", 0) == 0) return "";  // needs a ROS package index, which we do not have
-  std::filesystem::path resolved(path);
-  if (resolved.is_relative() && !source_file.empty())
-    resolved = std::filesystem::path(source_file).parent_path() / resolved;
-  return resolved.lexically_normal().string();
+/// A <mesh>'s file, through the resolver; where it was looked for if not found.
+void resolveMesh(CollisionBody& body, PackageResolver& resolver, const std::string& source) {
+  MeshResolution resolution = resolver.resolve(body.mesh_filename, source);
+  body.mesh_path = resolution.path;
+  body.mesh_searched = std::move(resolution.searched);
 }
 
 /// A URDF <collision> element as a body of link link_index ("link/collision_N" if unnamed); meshes resolved
-/// against the URDF file.
+/// against the URDF file and the package folders.
 CollisionBody collisionBody(const urdf::Collision& collision, int link_index, const std::string& link_name, int count,
-                            const std::string& source) {
+                            const std::string& source, PackageResolver& resolver) {
   CollisionBody body;
   body.link = link_index;
   body.name = collision.name.empty() ? link_name + "/collision_" + std::to_string(count) : collision.name;
@@ -247,7 +429,7 @@ CollisionBody collisionBody(const urdf::Collision& collision, int link_index, co
       body.shape = CollisionBody::Shape::Mesh;
       const auto& mesh = static_cast<const urdf::Mesh&>(geometry);
       body.mesh_filename = mesh.filename;
-      body.mesh_path = resolveMeshPath(mesh.filename, source);
+      resolveMesh(body, resolver, source);
       body.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
       break;
     }
@@ -275,8 +457,11 @@ std::string readFile(const std::string& path) {
 class UrdfBuilder {
  public:
   static RobotModel build(const urdf::ModelInterface& urdf, const std::string& source,
-                          const RobotLoadOptions& options) {
+                          const RobotLoadOptions& options, const UrdfCheck& check) {
     RobotModel model;
+    model.warnings_ = check.warnings;
+    PackageResolver resolver(options);
+    const BuildContext context{source, resolver, check};
     model.name_ = urdf.getName();
     model.source_file_ = source;
     model.root_pose_ = options.root_pose;
@@ -295,17 +480,55 @@ class UrdfBuilder {
       joint.parent_link = 0;
       joint.origin = options.root_pose;
       model.root_pose_ = Pose{};
-      addLink(model, *root, &joint, source);
+      addLink(model, *root, &joint, context);
     } else {
-      addLink(model, *root, nullptr, source);
+      addLink(model, *root, nullptr, context);
     }
+    applyPositionLimits(model, check);
+    linkMimics(model, urdf);
+    assignCoordinates(model);
+    narrowMasterLimits(model, source);
+    for (auto& link : model.links_) {
+      for (int j = link.parent_joint; j >= 0; j = model.links_[model.joints_[j].parent_link].parent_joint)
+        if (model.joints_[j].nv > 0 || model.joints_[j].isMimic()) link.support_joints.insert(link.support_joints.begin(), j);
+    }
+    return model;
+  }
 
+ private:
+  /// Position limits as the pre-check read them (urdfdom's 0 for a missing bound, ±inf where written); every joint's
+  /// urdf_limits the limits as given.
+  static void applyPositionLimits(RobotModel& model, const UrdfCheck& check) {
+    for (auto& joint : model.joints_) {
+      const auto limits = check.position_limits.find(joint.name);
+      if (limits != check.position_limits.end() && joint.type != JointType::Floating) {
+        joint.limits.lower = limits->second.first;
+        joint.limits.upper = limits->second.second;
+      }
+      joint.urdf_limits = joint.limits;
+    }
+  }
+
+  /// Each <mimic>: the joint it follows, multiplier and offset (the pre-check made sure the master exists).
+  static void linkMimics(RobotModel& model, const urdf::ModelInterface& urdf) {
+    for (auto& joint : model.joints_) {
+      const auto urdf_joint = urdf.getJoint(joint.name);
+      if (!urdf_joint || !urdf_joint->mimic) continue;
+      joint.mimic_of = *model.findJoint(urdf_joint->mimic->joint_name);
+      joint.mimic_multiplier = urdf_joint->mimic->multiplier;
+      joint.mimic_offset = urdf_joint->mimic->offset;
+    }
+  }
+
+  /// Coordinates in joint order: one per revolute, continuous and prismatic joint, 7 (q) and 6 (v) per floating
+  /// joint, none for fixed and mimic joints; a mimic joint reads its master's.
+  static void assignCoordinates(RobotModel& model) {
     int q_index = 0, v_index = 0;
     for (auto& joint : model.joints_) {
       switch (joint.type) {
         case JointType::Fixed: joint.nq = joint.nv = 0; break;
         case JointType::Floating: joint.nq = 7; joint.nv = 6; model.has_floating_ = true; break;
-        default: joint.nq = joint.nv = 1; break;
+        default: joint.nq = joint.nv = joint.isMimic() ? 0 : 1; break;
       }
       if (joint.nv > 0) {
         joint.q_index = q_index;
@@ -316,16 +539,63 @@ class UrdfBuilder {
     }
     model.nq_ = q_index;
     model.nv_ = v_index;
-    for (auto& link : model.links_) {
-      for (int j = link.parent_joint; j >= 0; j = model.links_[model.joints_[j].parent_link].parent_joint)
-        if (model.joints_[j].nv > 0) link.support_joints.insert(link.support_joints.begin(), j);
+    for (auto& joint : model.joints_) {
+      if (!joint.isMimic()) continue;
+      joint.q_index = model.joints_[joint.mimic_of].q_index;
+      joint.v_index = model.joints_[joint.mimic_of].v_index;
     }
-    return model;
   }
 
- private:
+  /// A master's box narrowed to where every mimic joint following it stays inside its own limits: for
+  /// q_j = m q + c in [l_j, u_j], q in [(l_j − c)/m, (u_j − c)/m] (ends swapped for m < 0); |q̇| <= v_j/|m|.
+  static void narrowMasterLimits(RobotModel& model, const std::string& source) {
+    for (const auto& joint : model.joints_) {
+      if (!joint.isMimic()) continue;
+      Joint& master = model.joints_[joint.mimic_of];
+      const double m = joint.mimic_multiplier, c = joint.mimic_offset;
+      double low = (joint.limits.lower - c) / m, high = (joint.limits.upper - c) / m;
+      if (m < 0) std::swap(low, high);
+      master.limits.lower = std::max(master.limits.lower, low);
+      master.limits.upper = std::min(master.limits.upper, high);
+      master.limits.velocity = std::min(master.limits.velocity, joint.limits.velocity / std::abs(m));
+      if (master.limits.lower > master.limits.upper) {
+        std::ostringstream message;
+        message << source << ": error: joint '" << master.name << "' has no position that keeps mimic joint '"
+                << joint.name << "' (q = " << m << " q_" << master.name << " + " << c << ") inside its limits ["
+                << joint.limits.lower << ", " << joint.limits.upper << "]; '" << master.name << "' allows ["
+                << master.urdf_limits.lower << ", " << master.urdf_limits.upper << "]";
+        throw RobotModelError(message.str());
+      }
+    }
+  }
+
   // Depth-first: a joint always comes after the joint of its parent link.
-  static void addLink(RobotModel& model, const urdf::Link& urdf_link, Joint* parent_joint, const std::string& source) {
+  /// What building needs besides the model: the file's name, the mesh resolver, the pre-check's findings.
+  struct BuildContext {
+    const std::string& source;
+    PackageResolver& resolver;
+    const UrdfCheck& check;
+  };
+
+  /// The link's collision bodies, each mesh with the location of its <mesh> element.
+  static void addCollisionBodies(RobotModel& model, const urdf::Link& urdf_link, int link_index,
+                                 const BuildContext& context) {
+    const auto locations = context.check.collision_locations.find(urdf_link.name);
+    int collision_count = 0;
+    for (std::size_t k = 0; k < urdf_link.collision_array.size(); ++k) {
+      const auto& collision = urdf_link.collision_array[k];
+      if (!collision || !collision->geometry) continue;
+      CollisionBody body =
+          collisionBody(*collision, link_index, urdf_link.name, collision_count++, context.source, context.resolver);
+      if (body.shape == CollisionBody::Shape::Mesh && locations != context.check.collision_locations.end() &&
+          k < locations->second.size())
+        body.mesh_location = locations->second[k];
+      model.collision_bodies_.push_back(std::move(body));
+    }
+  }
+
+  static void addLink(RobotModel& model, const urdf::Link& urdf_link, Joint* parent_joint, const BuildContext& context) {
+    const std::string& source = context.source;
     const int link_index = static_cast<int>(model.links_.size());
     Link link;
     link.name = urdf_link.name;
@@ -336,11 +606,7 @@ class UrdfBuilder {
       model.links_[parent_joint->parent_link].child_joints.push_back(static_cast<int>(model.joints_.size()));
       model.joints_.push_back(*parent_joint);
     }
-    int collision_count = 0;
-    for (const auto& collision : urdf_link.collision_array) {
-      if (!collision || !collision->geometry) continue;
-      model.collision_bodies_.push_back(collisionBody(*collision, link_index, link.name, collision_count++, source));
-    }
+    addCollisionBodies(model, urdf_link, link_index, context);
     for (const auto& urdf_joint : urdf_link.child_joints) {
       Joint joint;
       joint.name = urdf_joint->name;
@@ -360,10 +626,6 @@ class UrdfBuilder {
       if (joint.type == JointType::Revolute || joint.type == JointType::Continuous ||
           joint.type == JointType::Prismatic)
         joint.axis.normalize();
-      if ((joint.type == JointType::Revolute || joint.type == JointType::Prismatic) && urdf_joint->limits) {
-        joint.limits.lower = urdf_joint->limits->lower;
-        joint.limits.upper = urdf_joint->limits->upper;
-      }
       if (urdf_joint->limits && joint.type != JointType::Fixed && joint.type != JointType::Floating) {
         if (urdf_joint->limits->velocity > 0.0) joint.limits.velocity = urdf_joint->limits->velocity;
         if (urdf_joint->limits->effort > 0.0) joint.limits.effort = urdf_joint->limits->effort;
@@ -374,21 +636,24 @@ class UrdfBuilder {
       if (child_link == nullptr)
         throw RobotModelError(source + ": error: joint '" + joint.name + "' has no child link '" +
                               urdf_joint->child_link_name + "'");
-      addLink(model, *child_link, &joint, source);
+      addLink(model, *child_link, &joint, context);
     }
   }
 };
 
 RobotModel RobotModel::fromUrdfFile(const std::string& path, const RobotLoadOptions& options) {
+  if (std::filesystem::path(path).extension() == ".xacro")
+    throw RobotModelError(path + ": error: this is a xacro file (by its name); " + xacroAdvice(path));
   return fromUrdfString(readFile(path), path, options);
 }
 
 RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string& source_name,
                                       const RobotLoadOptions& options) {
-  const auto problems = precheckUrdf(xml, source_name);
-  if (!problems.empty()) {
+  std::string urdfdom_xml;
+  const UrdfCheck check = precheckUrdf(xml, source_name, &urdfdom_xml);
+  if (!check.errors.empty()) {
     std::string message;
-    for (const auto& problem : problems) message += (message.empty() ? "" : "\n") + problem;
+    for (const auto& problem : check.errors) message += (message.empty() ? "" : "\n") + problem;
     throw RobotModelError(message);
   }
   // console_bridge has one global handler: serialise parses so that captures do not mix.
@@ -398,7 +663,7 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
   {
     std::lock_guard<std::mutex> lock(console_mutex);
     console_bridge::useOutputHandler(&handler);
-    parsed = urdf::parseURDF(xml);
+    parsed = urdf::parseURDF(check.rewritten ? urdfdom_xml : xml);
     console_bridge::restorePreviousOutputHandler();
   }
   if (!parsed) {
@@ -406,7 +671,7 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
     if (!handler.captured.empty()) message += "\n  note: urdfdom says: " + handler.captured;
     throw RobotModelError(message);
   }
-  return UrdfBuilder::build(*parsed, source_name, options);
+  return UrdfBuilder::build(*parsed, source_name, options, check);
 }
 
 std::optional<int> RobotModel::findLink(const std::string& name) const {

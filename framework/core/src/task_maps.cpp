@@ -89,6 +89,9 @@ JointSubsetMap::JointSubsetMap(const RobotModel& robot, const std::vector<std::s
   if (joint_names.empty()) throw RobotModelError(robot.sourceFile() + ": error: a joint subset needs at least one joint");
   for (const auto& name : joint_names) {
     const Joint& joint = robot.joints()[robot.jointIndex(name)];
+    if (joint.isMimic())
+      throw RobotModelError(robot.sourceFile() + ": error: joint '" + name + "' is a mimic joint of '" +
+                            robot.joints()[joint.mimic_of].name + "' and has no coordinate of its own; name the master");
     if (joint.nv != 1)
       throw RobotModelError(robot.sourceFile() + ": error: joint '" + name + "' is " + jointTypeName(joint.type) +
                             "; a joint subset takes revolute, continuous or prismatic joints");

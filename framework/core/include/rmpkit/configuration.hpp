@@ -91,6 +91,8 @@ struct LoadOptions {
   /// "tree.hand.reach.params.k_p=20": a dotted path (child nodes by name, no 'children') and a YAML value.
   std::vector<std::string> overrides;
   std::optional<unsigned long long> seed;        ///< replaces the file's seed
+  /// Folders holding ROS packages for the URDF's package:// meshes (--package-path), after robot.packages.
+  std::vector<std::string> package_paths;
   /// A registry to use (plugins already loaded); null: load the default directories and the file's plugins list.
   std::shared_ptr<PluginRegistry> registry;
 };

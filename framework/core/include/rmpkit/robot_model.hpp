@@ -2,6 +2,7 @@
 #pragma once
 
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,11 +42,19 @@ struct Joint {
   int child_link = -1;                            ///< index into RobotModel::links()
   Pose origin;                                    ///< parent link frame to joint frame at q = 0
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit axis in the joint frame
-  JointLimits limits;
-  int q_index = -1;  ///< first configuration coordinate, -1 for fixed joints
-  int v_index = -1;  ///< first velocity coordinate, -1 for fixed joints
-  int nq = 0;        ///< number of configuration coordinates
-  int nv = 0;        ///< number of velocity coordinates
+  JointLimits limits;       ///< in effect: a mimic joint's master has its box narrowed to what the mimic allows
+  JointLimits urdf_limits;  ///< as the URDF gives them
+  int q_index = -1;  ///< first configuration coordinate, -1 for fixed joints; a mimic joint: its master's
+  int v_index = -1;  ///< first velocity coordinate, -1 for fixed joints; a mimic joint: its master's
+  int nq = 0;        ///< number of configuration coordinates (0 for a mimic joint: it has none of its own)
+  int nv = 0;        ///< number of velocity coordinates (0 for a mimic joint)
+  int mimic_of = -1;              ///< a mimic joint: index of the joint it follows, q = multiplier q_master + offset
+  double mimic_multiplier = 1.0;  ///< dimensionless (rad/rad, m/m, or m/rad and rad/m across kinds)
+  double mimic_offset = 0.0;      ///< rad or m
+  /// Whether this joint follows another (URDF <mimic>).
+  bool isMimic() const { return mimic_of >= 0; }
+  /// dq_this/dq_coordinate: the mimic multiplier, or 1 for a joint with its own coordinate.
+  double rateScale() const { return mimic_of >= 0 ? mimic_multiplier : 1.0; }
 };
 
 /// A collision element of a link, as given in the URDF (Capsule only from a configuration's per-link override).
@@ -60,6 +69,8 @@ struct CollisionBody {
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();   ///< full box side lengths (m)
   std::string mesh_filename;                             ///< mesh reference as written in the URDF
   std::string mesh_path;                                 ///< resolved file path, empty if unresolved
+  std::string mesh_location;  ///< "file:line:col" of the URDF's <mesh> element (meshes only; empty if unknown)
+  std::vector<std::string> mesh_searched;  ///< where an unresolved mesh was looked for, one place per entry
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< per-axis mesh scale
 };
 
@@ -71,7 +82,7 @@ struct Link {
   std::string name;
   int parent_joint = -1;             ///< -1 for the root link
   std::vector<int> child_joints;
-  std::vector<int> support_joints;   ///< joints with coordinates from the root to this link, in order
+  std::vector<int> support_joints;   ///< moving joints (with coordinates, or mimic) from the root to this link, in order
 };
 
 /// Options for loading a URDF.
@@ -80,12 +91,18 @@ struct RobotLoadOptions {
   bool floating_base = false;
   /// Pose of the root link in the world (fixed-base robots), or of the floating joint's reference frame.
   Pose root_pose;
+  /// package://NAME → folder of package NAME, searched first (a configuration's robot.packages).
+  std::map<std::string, std::string> packages;
+  /// Folders holding packages (--package-path), searched after packages, before ROS_PACKAGE_PATH and
+  /// AMENT_PREFIX_PATH.
+  std::vector<std::string> package_paths;
 };
 
 /// Immutable robot model: links, joints in depth-first order, configuration layout and collision bodies.
 class RobotModel {
  public:
-  /// Reads a URDF file; throws RobotModelError naming the file, with every problem found and urdfdom's own text.
+  /// Reads a URDF file; throws RobotModelError naming the file, with every problem found and urdfdom's own text
+  /// (a .xacro file: that it has to be expanded first).
   static RobotModel fromUrdfFile(const std::string& path, const RobotLoadOptions& options = {});
   /// Reads URDF text; source_name stands in for the file name in messages.
   static RobotModel fromUrdfString(const std::string& xml, const std::string& source_name,
@@ -100,6 +117,8 @@ class RobotModel {
   const std::vector<CollisionBody>& collisionBodies() const { return collision_bodies_; }
   const Pose& rootPose() const { return root_pose_; }
   bool hasFloatingJoint() const { return has_floating_; }
+  /// What loading noticed and accepted, one "file:line:col: warning: ..." per entry (e.g. a <limit> without bounds).
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   /// Index of a link by name, or nullopt.
   std::optional<int> findLink(const std::string& name) const;
@@ -143,6 +162,7 @@ class RobotModel {
   std::vector<Link> links_;
   std::vector<Joint> joints_;
   std::vector<CollisionBody> collision_bodies_;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace rmpkit

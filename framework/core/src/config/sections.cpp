@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include <Eigen/Geometry>
@@ -180,7 +181,40 @@ void readInitialState(YamlReader& reader, const YAML::Node& robot_node, const Ro
 
 }  // namespace
 
-void readRobot(YamlReader& reader, const YAML::Node& root, Configuration& configuration) {
+namespace {
+
+/// robot.packages: package name → its folder (relative to the configuration file), each an existing folder.
+std::map<std::string, std::string> readPackages(YamlReader& reader, const YAML::Node& robot_node) {
+  std::map<std::string, std::string> packages;
+  const YAML::Node node = child(robot_node, "packages");
+  if (!node.IsDefined()) return packages;
+  if (!node.IsMap()) {
+    reader.error(node, "robot.packages", "/robot", "", "key 'packages' has the wrong type; got " + describeFound(node) +
+                 ", expected a mapping of package name to folder (package://NAME/... meshes)");
+    return packages;
+  }
+  for (const auto& entry : node) {
+    const std::string name = entry.first.Scalar();
+    if (!entry.second.IsScalar() || entry.second.Scalar().empty()) {
+      reader.error(entry.second, "robot.packages." + name, "/robot", "", "package '" + name +
+                   "': expected the path of its folder; got " + describeFound(entry.second));
+      continue;
+    }
+    const std::string folder = reader.resolvePath(entry.second.Scalar());
+    std::error_code error;
+    if (!std::filesystem::is_directory(folder, error)) {
+      reader.error(entry.second, "robot.packages." + name, "/robot", "", "package '" + name + "': folder '" + folder +
+                   "' does not exist");
+      continue;
+    }
+    packages[name] = folder;
+  }
+  return packages;
+}
+
+}  // namespace
+
+void readRobot(YamlReader& reader, const YAML::Node& root, const LoadOptions& options, Configuration& configuration) {
   static const ParamSchema schema = ParamFields<RobotSection>::schema();
   const YAML::Node robot_node = child(root, "robot");
   Parameters values;
@@ -188,7 +222,7 @@ void readRobot(YamlReader& reader, const YAML::Node& root, Configuration& config
   bool valid = true;  // per key, below: q0 and qd0 problems do not stop the robot from loading
   if (robot_node.IsDefined())
     values = reader.validate(robot_node, keyOf(root, "robot"), schema, "robot", "/robot", "", "key", "keys", &valid,
-                             {"collision_bodies"});
+                             {"collision_bodies", "packages"});
   const bool loadable = robot_node.IsDefined() && values.has("urdf") && values.has("floating_base") &&
                         values.has("base_position") && values.has("base_rpy");
   if (!loadable && reader.diagnostics.size() > before) reader.diagnostics.back().notes.push_back(kRobotSkipped);
@@ -197,6 +231,8 @@ void readRobot(YamlReader& reader, const YAML::Node& root, Configuration& config
   RobotLoadOptions load;
   load.floating_base = section.floating_base;
   load.root_pose = poseFromPositionRpy(section.base_position, section.base_rpy);
+  load.packages = readPackages(reader, robot_node);
+  load.package_paths = options.package_paths;
   try {
     configuration.robot = std::make_shared<const RobotModel>(RobotModel::fromUrdfFile(section.urdf, load));
   } catch (const RobotModelError& problem) {

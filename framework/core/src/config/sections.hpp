@@ -59,7 +59,7 @@ void readSeed(YamlReader& reader, const YAML::Node& root, const LoadOptions& opt
 /// The registry: the load options' one, or the default plugin folders and the file's plugins list.
 void readPlugins(YamlReader& reader, const YAML::Node& root, const LoadOptions& options, Configuration& configuration);
 /// The robot and its initial state q0, qd0 (the robot stays null if it cannot be loaded).
-void readRobot(YamlReader& reader, const YAML::Node& root, Configuration& configuration);
+void readRobot(YamlReader& reader, const YAML::Node& root, const LoadOptions& options, Configuration& configuration);
 /// A plain vector-space root from the space section: its dimension (0 without the section) and q0, qd0.
 int readSpace(YamlReader& reader, const YAML::Node& root, Configuration& configuration);
 /// configuration.simulation from the simulation section; returns the tree options it holds.
