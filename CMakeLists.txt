@@ -51,6 +51,7 @@ find_package(console_bridge REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(assimp 5 REQUIRED)  # mesh formats other than STL and OBJ (Collada .dae): libassimp-dev
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)

@@ -13,6 +13,7 @@ add_library(rmpkit_core SHARED
   core/src/config/tree_section.cpp
   core/src/config/world_section.cpp
   core/src/config/yaml_reader.cpp
+  core/src/assimp_mesh.cpp
   core/src/async_ik.cpp
   core/src/configuration.cpp
   core/src/controller.cpp
@@ -42,7 +43,8 @@ target_include_directories(rmpkit_core PUBLIC
 target_include_directories(rmpkit_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core/src)
 target_link_libraries(rmpkit_core
   PUBLIC Eigen3::Eigen
-  PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge tinyxml yaml-cpp Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge tinyxml yaml-cpp Boost::headers Threads::Threads assimp::assimp
+          ${CMAKE_DL_LIBS})
 # One std::filesystem setting for the host and every plugin (see Boost.DLL's STB_GNU_UNIQUE trap).
 target_compile_definitions(rmpkit_core PUBLIC BOOST_DLL_USE_STD_FS)
 set_target_properties(rmpkit_core PROPERTIES OUTPUT_NAME rmpkit EXPORT_NAME core)

@@ -327,7 +327,9 @@ TEST_CASE("mesh files: malformed ones are reported by line", "[collision]") {
         "neither ASCII STL (starts with 'solid') nor binary STL (84 + 50 n bytes for n facets; the file has 7 bytes)");
   CHECK(message(write("e.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n")) ==
         "the mesh has no triangle of non-zero area (all 1 are degenerate)");
-  CHECK(message(write("f.ply", "ply\n")) == "unsupported mesh format '.ply'; expected an .stl or .obj file");
+  CHECK(message(write("f.wrl", "#VRML V2.0 utf8\n")) ==
+        "unsupported mesh format '.wrl'; expected .stl or .obj, or a format assimp reads (.dae, .ply, .3ds, .fbx, ...)");
+  CHECK(message(write("f.ply", "ply\n")) == "assimp cannot read it: Invalid .ply file: Missing format specification");
   // A binary STL of one triangle and the same as ASCII give the same mesh.
   std::string binary(84 + 50, '\0');
   const std::uint32_t one = 1;

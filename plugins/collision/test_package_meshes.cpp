@@ -85,3 +85,50 @@ TEST_CASE("robot.packages names an existing folder per package", "[collision][pa
                                              "its folder; got a list"));
   }
 }
+
+TEST_CASE("a Collada mesh is read through assimp in metres and in its own axes", "[collision][collada]") {
+  // box_cm.dae, written by hand: a 10 x 4 x 2 cm box, its node 10 cm along x, in centimetres, up_axis Z_UP.
+  const std::string dae = test::sourcePath("tests/robots/ros_ws/src/gripper_pkg/meshes/box_cm.dae");
+  const TriangleMesh mesh = loadMesh(dae);
+  CHECK(mesh.vertices.size() == 8);
+  CHECK(mesh.triangles.size() == 12);
+  Eigen::Vector3d low = mesh.vertices[0], high = mesh.vertices[0];
+  for (const auto& v : mesh.vertices) low = low.cwiseMin(v), high = high.cwiseMax(v);
+  CHECK((low - Eigen::Vector3d(0.05, -0.02, -0.01)).norm() < 1e-7);
+  CHECK((high - Eigen::Vector3d(0.15, 0.02, 0.01)).norm() < 1e-7);
+  // Every vertex is a corner of that box, and the triangles are wound outwards: the signed volume is the box's.
+  double volume = 0.0;
+  for (const auto& t : mesh.triangles)
+    volume += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]])) / 6.0;
+  CHECK(volume == Approx(0.1 * 0.04 * 0.02).epsilon(1e-6));
+  const TriangleMesh scaled = loadMesh(dae, Eigen::Vector3d(2, 1, 1));
+  for (const auto& v : scaled.vertices) CHECK(v.x() >= 0.1 - 1e-7);
+}
+
+TEST_CASE("map/collision measures a Collada mesh body at the distance of the box it is", "[collision][collada]") {
+  const Configuration scene = gripperScene("  packages: {rmpkit_test_gripper: ros_ws/src/gripper_pkg}\n");
+  const auto robot = scene.robot;
+  CollisionBody body;
+  body.name = "dae_box";
+  body.link = robot->linkIndex("palm");
+  body.shape = CollisionBody::Shape::Mesh;
+  body.mesh_filename = "package://rmpkit_test_gripper/meshes/box_cm.dae";
+  body.mesh_path = test::sourcePath("tests/robots/ros_ws/src/gripper_pkg/meshes/box_cm.dae");
+  body.origin.t = Eigen::Vector3d(-0.05, 0, 0);
+  World world = scene.world;
+  world.has_robot_bodies = true;
+  world.robot_bodies = {body};
+  const auto map = makeMap(robot, world, "{influence_radius: 1.0, self_collision: false, max_active_pairs: 1}");
+  auto workspace = map->createWorkspace(test::robotRoot(*robot));
+  Kinematics kinematics(*robot);
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(robot->nq()), v = Eigen::VectorXd::Zero(robot->nv());
+  kinematics.update(q, v);
+  Eigen::VectorXd x(1), xd(1), jd(1);
+  Eigen::MatrixXd J(1, robot->nv());
+  TaskMapInput in{q, v, &kinematics, 0.0};
+  TaskMapOutput out{x, xd, J, jd};
+  REQUIRE(map->evaluate(in, out, workspace.get()));
+  // The box, shifted by −0.05 on the palm (z = 0.1), reaches x = 0.10; the ball (radius 0.05) is centred at
+  // x = 0.2, z = 0.1.
+  CHECK(x[0] == Approx(0.2 - 0.10 - 0.05).margin(1e-7));
+}

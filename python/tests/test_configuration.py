@@ -125,4 +125,4 @@ def test_diagnostics_carry_location_path_plugin_message_and_notes(monkeypatch):
     assert diagnostic.path == "/robot" and diagnostic.plugin == ""
     assert diagnostic.message == "unknown key 'base_positon'"
     assert diagnostic.notes == ("did you mean 'base_position'?",
-                                "accepted keys: urdf, floating_base, base_position, base_rpy, q0, qd0, collision_bodies")
+                                "accepted keys: urdf, floating_base, base_position, base_rpy, q0, qd0, collision_bodies, packages")

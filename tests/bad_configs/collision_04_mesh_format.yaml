@@ -2,7 +2,7 @@ robot:
   urdf: ../../robots/panda/panda.urdf
 world:
   obstacles:
-    - {name: cube, type: mesh, file: meshes/cube.ply}
+    - {name: cube, type: mesh, file: meshes/cube.wrl}
 tree:
   calm:
     type: rmp/damping

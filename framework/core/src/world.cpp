@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "assimp_mesh.hpp"
+
 namespace rmpkit {
 namespace {
 
@@ -121,14 +123,17 @@ void readObj(std::istream& in, TriangleMesh& mesh) {
 TriangleMesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   const auto dot = path.rfind('.');
   const std::string extension = dot == std::string::npos ? "" : lower(path.substr(dot + 1));
-  if (extension != "stl" && extension != "obj")
+  const bool own = extension == "stl" || extension == "obj";
+  if (!own && !assimpReads(extension))
     throw MeshError("unsupported mesh format '" + (extension.empty() ? path : "." + extension) +
-                    "'; expected an .stl or .obj file");
+                    "'; expected .stl or .obj, or a format assimp reads (.dae, .ply, .3ds, .fbx, ...)");
   std::ifstream file(path, std::ios::binary);
   if (!file) throw MeshError("cannot open the file");
   std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   TriangleMesh mesh;
-  if (extension == "obj") {
+  if (!own) {
+    readWithAssimp(path, mesh);
+  } else if (extension == "obj") {
     std::istringstream in(bytes);
     readObj(in, mesh);
   } else {

@@ -29,7 +29,8 @@ class MeshError : public Error {
   using Error::Error;
 };
 
-/// Reads an STL (ASCII or binary) or OBJ file, scaled per axis, dropping triangles of area below
+/// Reads an STL (ASCII or binary) or OBJ file with rmpkit's own loader (errors by line), any other format assimp
+/// reads (Collada .dae: in metres, its own axes) through assimp; scaled per axis, dropping triangles of area below
 /// 1e-12 · (largest extent)²; throws MeshError for an unknown extension, a malformed file or no triangle left.
 TriangleMesh loadMesh(const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 
