@@ -6,6 +6,7 @@ find_package(benchmark REQUIRED)
 add_executable(rmpkit_bench_core bench_core.cpp)
 target_link_libraries(rmpkit_bench_core PRIVATE rmpkit_experiments rmpkit_core benchmark::benchmark_main)
 target_compile_definitions(rmpkit_bench_core PRIVATE RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(rmpkit_bench_core PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/point_obstacles.hpp
 
 # The benchmarks below load the in-tree plugins from the build's plugin folder.
 # evaluate() of every registered leaf policy and task map (registered at run time from the registry).

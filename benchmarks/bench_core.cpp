@@ -7,6 +7,7 @@
 #include "rmpkit/leaves.hpp"
 #include "rmpkit/task_maps.hpp"
 #include "rmpkit/tree.hpp"
+#include "support/point_obstacles.hpp"
 
 using namespace rmpkit;
 
@@ -66,8 +67,42 @@ void pandaReachStep(benchmark::State& state, bool curvature) {
   for (auto _ : state) benchmark::DoNotOptimize(tree.step(data, q, v, 0.0).data());
 }
 
+namespace po = rmpkit::point_obstacles;
+
+/// Issue #22's flat reference: the sum of fixed-size 3x3 terms and a 3x3 Cholesky, obstacles = state.range(0).
+void pointObstaclesFlat(benchmark::State& state, bool curvature) {
+  const po::Problem problem = po::makeProblem(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(po::flatAcceleration(problem, curvature));
+}
+
+/// The same problem as an rmpkit tree of the given shape, one RmpTree::step; fails the benchmark if its q̈ differs
+/// from the flat loop's by more than 1e-12 (relative).
+void pointObstaclesTree(benchmark::State& state, po::Shape shape, bool curvature) {
+  const po::Problem problem = po::makeProblem(static_cast<int>(state.range(0)));
+  const RmpTree tree = po::makeTree(problem, shape, curvature);
+  TreeData data = tree.createData();
+  const Eigen::VectorXd x = problem.x, xd = problem.xd;
+  const Eigen::Vector3d reference = po::flatAcceleration(problem, curvature);
+  const Eigen::VectorXd& qdd = tree.step(data, x, xd, 0.0);
+  if ((qdd - reference).norm() > 1e-12 * reference.norm()) {
+    state.SkipWithError("the tree's acceleration differs from the flat loop's");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(tree.step(data, x, xd, 0.0).data());
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(pointObstaclesFlat, curvature_off, false)->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesTree, map_and_leaf_curvature_off, po::Shape::MapAndLeaf, false)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesTree, one_leaf_curvature_off, po::Shape::OneLeaf, false)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesFlat, curvature_on, true)->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesTree, map_and_leaf_curvature_on, po::Shape::MapAndLeaf, true)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesTree, one_leaf_curvature_on, po::Shape::OneLeaf, true)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
 BENCHMARK_CAPTURE(kinematicsPass, planar_3link, std::string("planar_3link/planar_3link.urdf"));
 BENCHMARK_CAPTURE(kinematicsPass, panda, std::string("panda/panda.urdf"));
 BENCHMARK_CAPTURE(kinematicsPass, free_flyer, std::string("free_flyer/inspection_drone.urdf"));

@@ -10,6 +10,7 @@
 #include "rmpkit/symmetric_eigen.hpp"
 #include "rmpkit/task_maps.hpp"
 #include "rmpkit/tree.hpp"
+#include "support/point_obstacles.hpp"
 #include "support/test_support.hpp"
 
 using namespace rmpkit;
@@ -490,5 +491,29 @@ TEST_CASE("the allocation-free symmetric eigen-solver agrees with Eigen's", "[re
     CHECK((values - reference.eigenvalues()).norm() < 1e-12 * std::max(1.0, A.norm()));
     CHECK((V * values.asDiagonal() * V.transpose() - A).norm() < 1e-12 * std::max(1.0, A.norm()));
     CHECK((V.transpose() * V - Eigen::MatrixXd::Identity(n, n)).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("issue 22's point among spheres: both tree shapes give the flat fixed-size loop's acceleration",
+          "[tree][point_obstacles]") {
+  namespace po = point_obstacles;
+  for (int n : {1, 10, 100}) {
+    const po::Problem problem = po::makeProblem(n);
+    const Eigen::VectorXd x = problem.x, xd = problem.xd;
+    for (bool curvature : {false, true}) {
+      const Eigen::Vector3d reference = po::flatAcceleration(problem, curvature);
+      REQUIRE(reference.norm() > 0.1);  // a non-trivial acceleration to compare against
+      for (po::Shape shape : {po::Shape::MapAndLeaf, po::Shape::OneLeaf}) {
+        const RmpTree tree = po::makeTree(problem, shape, curvature);
+        TreeData data = tree.createData();
+        const Eigen::VectorXd qdd = tree.step(data, x, xd, 0.0);
+        INFO("n = " << n << ", curvature " << curvature << ", shape " << static_cast<int>(shape) << ", tree "
+                    << qdd.transpose() << ", flat " << reference.transpose());
+        CHECK(data.faultsThisStep().empty());
+        CHECK((qdd - reference).norm() <= 1e-12 * reference.norm());
+      }
+    }
+    // The curvature terms change the answer (else the comparison above would not test them).
+    CHECK((po::flatAcceleration(problem, true) - po::flatAcceleration(problem, false)).norm() > 1e-6);
   }
 }
