@@ -6,6 +6,10 @@ option(RMPKIT_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(RMPKIT_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RMPKIT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(RMPKIT_BUILD_FUZZERS "Build the libFuzzer targets (clang only; implies ASan)" OFF)
+# Code for this machine's CPU (AVX2, AVX-512, FMA) instead of the x86-64 baseline (docs/performance.md, issue #22):
+# the binaries then run only on CPUs with the same instruction sets, every plugin must be built the same way (Eigen's
+# alignment and vector types differ), and FMA changes results in their last bits. Off: portable, reproducible builds.
+option(RMPKIT_NATIVE "Compile everything with -march=native (not portable; see docs/performance.md)" OFF)
 # The Python module (python/, docs/python.md): on by default and then required (pybind11-dev, python3-dev and
 # python3-numpy, installed by tools/install_dependencies.sh), so a test build never skips its tests silently.
 option(RMPKIT_BUILD_PYTHON "Build the Python module rmpkit (pybind11) for /usr/bin/python3" ON)
@@ -24,6 +28,9 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 
 add_compile_options(-Wall -Wextra)
+if(RMPKIT_NATIVE)
+  add_compile_options(-march=native)
+endif()
 if(RMPKIT_WARNINGS_AS_ERRORS)
   add_compile_options(-Werror)
 endif()

@@ -4,7 +4,7 @@ find_package(benchmark REQUIRED)
 
 # Kinematics passes, frame Jacobians and a small reaching step, on the framework alone.
 add_executable(rmpkit_bench_core bench_core.cpp)
-target_link_libraries(rmpkit_bench_core PRIVATE rmpkit_experiments rmpkit_core benchmark::benchmark_main)
+target_link_libraries(rmpkit_bench_core PRIVATE rmpkit_core benchmark::benchmark_main)
 target_compile_definitions(rmpkit_bench_core PRIVATE RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(rmpkit_bench_core PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/point_obstacles.hpp
 

@@ -98,10 +98,14 @@ BENCHMARK_CAPTURE(pointObstaclesTree, map_and_leaf_curvature_off, po::Shape::Map
     ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
 BENCHMARK_CAPTURE(pointObstaclesTree, one_leaf_curvature_off, po::Shape::OneLeaf, false)
     ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesTree, batch_curvature_off, po::Shape::Batch, false)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
 BENCHMARK_CAPTURE(pointObstaclesFlat, curvature_on, true)->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
 BENCHMARK_CAPTURE(pointObstaclesTree, map_and_leaf_curvature_on, po::Shape::MapAndLeaf, true)
     ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
 BENCHMARK_CAPTURE(pointObstaclesTree, one_leaf_curvature_on, po::Shape::OneLeaf, true)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesTree, batch_curvature_on, po::Shape::Batch, true)
     ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
 BENCHMARK_CAPTURE(kinematicsPass, planar_3link, std::string("planar_3link/planar_3link.urdf"));
 BENCHMARK_CAPTURE(kinematicsPass, panda, std::string("panda/panda.urdf"));

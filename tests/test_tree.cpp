@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
 
 #include <catch2/catch.hpp>
 #include <Eigen/SVD>
@@ -494,7 +495,7 @@ TEST_CASE("the allocation-free symmetric eigen-solver agrees with Eigen's", "[re
   }
 }
 
-TEST_CASE("issue 22's point among spheres: both tree shapes give the flat fixed-size loop's acceleration",
+TEST_CASE("issue 22's point among spheres: the three tree shapes give the flat fixed-size loop's acceleration",
           "[tree][point_obstacles]") {
   namespace po = point_obstacles;
   for (int n : {1, 10, 100}) {
@@ -503,7 +504,7 @@ TEST_CASE("issue 22's point among spheres: both tree shapes give the flat fixed-
     for (bool curvature : {false, true}) {
       const Eigen::Vector3d reference = po::flatAcceleration(problem, curvature);
       REQUIRE(reference.norm() > 0.1);  // a non-trivial acceleration to compare against
-      for (po::Shape shape : {po::Shape::MapAndLeaf, po::Shape::OneLeaf}) {
+      for (po::Shape shape : {po::Shape::MapAndLeaf, po::Shape::OneLeaf, po::Shape::Batch}) {
         const RmpTree tree = po::makeTree(problem, shape, curvature);
         TreeData data = tree.createData();
         const Eigen::VectorXd qdd = tree.step(data, x, xd, 0.0);
@@ -515,5 +516,79 @@ TEST_CASE("issue 22's point among spheres: both tree shapes give the flat fixed-
     }
     // The curvature terms change the answer (else the comparison above would not test them).
     CHECK((po::flatAcceleration(problem, true) - po::flatAcceleration(problem, false)).norm() > 1e-6);
+  }
+}
+
+namespace {
+/// A leaf that hides the DiagonalMetricLeaf capability of another: the tree takes its full n x n metric.
+class FullMetricView : public LeafPolicy {
+ public:
+  explicit FullMetricView(std::shared_ptr<const LeafPolicy> inner) : inner_(std::move(inner)) {}
+  int dim() const override { return inner_->dim(); }
+  bool evaluate(const LeafInput& in, LeafOutput& out, Workspace* workspace) const override {
+    return inner_->evaluate(in, out, workspace);
+  }
+
+ private:
+  std::shared_ptr<const LeafPolicy> inner_;
+};
+
+/// A diagonal-metric leaf whose evaluateDiagonal() writes NaN into m, or throws.
+class FaultyDiagonalLeaf : public LeafPolicy, public DiagonalMetricLeaf {
+ public:
+  explicit FaultyDiagonalLeaf(bool throws) : throws_(throws) {}
+  int dim() const override { return kAnyDimension; }
+  bool evaluate(const LeafInput&, LeafOutput& out, Workspace*) const override {
+    out.M.diagonal().setConstant(1.0);
+    return true;
+  }
+  bool evaluateDiagonal(const LeafInput&, Eigen::Ref<Eigen::VectorXd>, Eigen::Ref<Eigen::VectorXd> m,
+                        Workspace*) const override {
+    if (throws_) throw std::runtime_error("diagonal leaf failure");
+    m[0] = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+
+ private:
+  bool throws_;
+};
+}  // namespace
+
+TEST_CASE("a diagonal-metric leaf is pulled back as its full metric is, and its faults are caught per node",
+          "[tree][faults]") {
+  namespace po = point_obstacles;
+  const po::Problem problem = po::makeProblem(12);
+  auto distances = std::make_shared<po::SphereDistancesMap>(problem.spheres);
+  std::vector<double> radii(problem.spheres.size(), 0.1);
+  auto avoid = std::make_shared<po::SphereDistancesLeaf>(radii, po::ObstacleGains{});
+  const Eigen::VectorXd x = problem.x, xd = problem.xd;
+  for (bool curvature : {false, true}) {
+    TreeOptions options;
+    options.curvature_terms = curvature;
+    RmpTree diagonal(3, options), full(3, options);
+    const NodeId map = diagonal.addTaskMap(diagonal.root(), "obstacles", distances);
+    const NodeId leaf = diagonal.addLeaf(map, "avoid", avoid);
+    full.addLeaf(full.addTaskMap(full.root(), "obstacles", distances), "avoid", std::make_shared<FullMetricView>(avoid));
+    REQUIRE(diagonal.node(leaf).diagonal != nullptr);
+    TreeData diagonal_data = diagonal.createData(), full_data = full.createData();
+    const Eigen::VectorXd expected = full.step(full_data, x, xd, 0.0);
+    CHECK(diagonal.step(diagonal_data, x, xd, 0.0) == expected);  // the same sums, bit for bit
+    CHECK(diagonal_data.M(leaf) == full_data.M(leaf));
+    CHECK(diagonal_data.f(leaf) == full_data.f(leaf));
+    CHECK(diagonal_data.M(map) == full_data.M(map));
+    CHECK(diagonal_data.M(leaf).diagonal().minCoeff() > 0.0);
+  }
+  for (bool throws : {false, true}) {
+    RmpTree clean(3), faulty(3);
+    for (RmpTree* tree : {&clean, &faulty}) tree->addLeaf(tree->root(), "target", std::make_shared<po::SoftTargetLeaf>(
+                                                                                      problem.goal, po::TargetGains{}));
+    const NodeId map = faulty.addTaskMap(faulty.root(), "obstacles", distances);
+    const NodeId bad = faulty.addLeaf(map, "broken", std::make_shared<FaultyDiagonalLeaf>(throws));
+    TreeData clean_data = clean.createData(), faulty_data = faulty.createData();
+    const Eigen::VectorXd expected = clean.step(clean_data, x, xd, 0.0);
+    CHECK(faulty.step(faulty_data, x, xd, 0.0) == expected);
+    CHECK(faulty_data.status(bad) == (throws ? NodeStatus::Threw : NodeStatus::NonFinite));
+    CHECK(faulty_data.status(map) == NodeStatus::NoContribution);
+    CHECK(faulty_data.faultsThisStep() == std::vector<NodeId>{bad});
   }
 }

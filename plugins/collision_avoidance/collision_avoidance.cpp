@@ -89,4 +89,14 @@ bool CollisionAvoidance::evaluate(const LeafInput& in, LeafOutput& out, Workspac
   return true;
 }
 
+bool CollisionAvoidance::evaluateDiagonal(const LeafInput& in, Eigen::Ref<Eigen::VectorXd> f,
+                                          Eigen::Ref<Eigen::VectorXd> m, Workspace*) const {
+  for (Eigen::Index i = 0; i < in.x.size(); ++i) {
+    const AvoidanceTerm t = term(in.x[i], in.xd[i]);
+    f[i] = t.f;
+    m[i] = t.m;
+  }
+  return true;
+}
+
 }  // namespace rmpkit::collision_avoidance

@@ -20,7 +20,7 @@ struct AvoidanceTerm {
 };
 
 /// The leaf: x ∈ ℝⁿ, every x_i a signed distance (m); f_i, M_ii per coordinate, M diagonal (README.md: formulas).
-class CollisionAvoidance : public LeafPolicy {
+class CollisionAvoidance : public LeafPolicy, public DiagonalMetricLeaf {
  public:
   /// The parameters, each declared once (declare(): the parameter names) with its default as the initialiser.
   struct Settings {
@@ -42,6 +42,9 @@ class CollisionAvoidance : public LeafPolicy {
   int dim() const override { return kAnyDimension; }
   /// f_i, M_ii = term(x_i, ẋ_i) for every coordinate i (off the diagonal M stays 0). No allocation, no throw.
   bool evaluate(const LeafInput& in, LeafOutput& out, Workspace* workspace) const override;
+  /// f_i, m_i = term(x_i, ẋ_i): the same RMP with M = diag(m), for the tree's O(n) pullback. No allocation, no throw.
+  bool evaluateDiagonal(const LeafInput& in, Eigen::Ref<Eigen::VectorXd> f, Eigen::Ref<Eigen::VectorXd> m,
+                        Workspace* workspace) const override;
   /// [f, m] of one distance: x in m (read as max(x, x_min)), ẋ in m/s; zero for x ≥ r (rmp2: r_m). No allocation.
   AvoidanceTerm term(double x, double xd) const;
 

@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "rmpkit/capabilities.hpp"
 #include "rmpkit/errors.hpp"
 #include "rmpkit/kinematics.hpp"
 #include "support/allocation_counter.hpp"
@@ -85,6 +86,16 @@ void checkLeaf(const LeafPolicy& leaf, const Parent& parent) {
     leaf.evaluate(in, again, workspace.get());
     CHECK(f2 == f);  // determinism, bit for bit
     CHECK(M2 == M);
+    if (const auto* diagonal = dynamic_cast<const DiagonalMetricLeaf*>(&leaf)) {
+      // The tree's O(n) entry point gives the same RMP: f bit for bit, M = diag(m) with zeros off the diagonal.
+      Eigen::VectorXd f3 = Eigen::VectorXd::Zero(n), m = Eigen::VectorXd::Zero(n);
+      test::startCountingAllocations();
+      const bool diagonal_ok = diagonal->evaluateDiagonal(in, f3, m, workspace.get());
+      CHECK(test::stopCountingAllocations() == 0);
+      REQUIRE(diagonal_ok);
+      CHECK(f3 == f);
+      CHECK(M == Eigen::MatrixXd(m.asDiagonal()));
+    }
   }
 }
 

@@ -12,6 +12,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "rmpkit/capabilities.hpp"
 #include "rmpkit/task_maps.hpp"
 #include "rmpkit/tree.hpp"
 
@@ -75,7 +76,9 @@ class SoftTargetLeaf : public LeafPolicy {
   SoftTargetLeaf(const Eigen::Vector3d& goal, TargetGains gains) : goal_(goal), gains_(gains) {}
   int dim() const override { return 3; }
   bool evaluate(const LeafInput& in, LeafOutput& out, Workspace*) const override {
-    targetForce(gains_, goal_, in.x, in.xd, out.f);
+    const Eigen::Map<const Eigen::Vector3d> x(in.x.data()), xd(in.xd.data());
+    Eigen::Map<Eigen::Vector3d> f(out.f.data());
+    targetForce(gains_, goal_, x, xd, f);
     out.M.diagonal().setConstant(gains_.metric);
     return true;
   }
@@ -137,10 +140,63 @@ class SphereObstacleLeaf : public LeafPolicy {
   bool curvature_;
 };
 
+/// All N centre distances as one map: x_k = ρ_k = ‖y − c_k‖, J row k = n_kᵀ, J̇ẏ_k = (‖ẏ‖² − ḋ_k²)/ρ_k.
+class SphereDistancesMap : public TaskMap {
+ public:
+  explicit SphereDistancesMap(std::vector<Sphere> spheres) : spheres_(std::move(spheres)) {}
+  int dim() const override { return static_cast<int>(spheres_.size()); }
+  std::string checkParent(const ParentSpace& parent) const override {
+    return parent.velocity_dim == 3 && parent.position_dim == 3 ? "" : "expects a 3-D point";
+  }
+  bool evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspace*) const override {
+    const Eigen::Map<const Eigen::Vector3d> y(in.y.data()), yd(in.yd.data());
+    for (std::size_t k = 0; k < spheres_.size(); ++k) {
+      const Eigen::Vector3d diff = y - spheres_[k].center;
+      const double rho = diff.norm();
+      if (!(rho > 0.0)) return false;
+      const double inverse = 1.0 / rho;
+      const Eigen::Vector3d n = diff * inverse;
+      const double d_dot = n.dot(yd);
+      const Eigen::Index row = static_cast<Eigen::Index>(k);
+      out.x[row] = rho;
+      out.xd[row] = d_dot;
+      out.J.row(row) = n.transpose();
+      out.Jdot_yd[row] = (yd.squaredNorm() - d_dot * d_dot) * inverse;
+    }
+    return true;
+  }
+
+ private:
+  std::vector<Sphere> spheres_;
+};
+
+/// The obstacles' 1-D policies on every coordinate of SphereDistancesMap at once (a diagonal metric).
+class SphereDistancesLeaf : public LeafPolicy, public DiagonalMetricLeaf {
+ public:
+  SphereDistancesLeaf(std::vector<double> radii, ObstacleGains gains) : radii_(std::move(radii)), gains_(gains) {}
+  int dim() const override { return static_cast<int>(radii_.size()); }
+  bool evaluate(const LeafInput& in, LeafOutput& out, Workspace*) const override {
+    for (Eigen::Index k = 0; k < in.x.size(); ++k)
+      obstacleForce(gains_, in.x[k] - radii_[static_cast<std::size_t>(k)], in.xd[k], out.f[k], out.M(k, k));
+    return true;
+  }
+  bool evaluateDiagonal(const LeafInput& in, Eigen::Ref<Eigen::VectorXd> f, Eigen::Ref<Eigen::VectorXd> m,
+                        Workspace*) const override {
+    for (Eigen::Index k = 0; k < in.x.size(); ++k)
+      obstacleForce(gains_, in.x[k] - radii_[static_cast<std::size_t>(k)], in.xd[k], f[k], m[k]);
+    return true;
+  }
+
+ private:
+  std::vector<double> radii_;
+  ObstacleGains gains_;
+};
+
 /// How the obstacles hang in the tree.
 enum class Shape {
   MapAndLeaf,  ///< per obstacle a DistanceToPointMap and a SphereDistanceLeaf below it (two nodes)
-  OneLeaf      ///< per obstacle one SphereObstacleLeaf on the root
+  OneLeaf,     ///< per obstacle one SphereObstacleLeaf on the root
+  Batch        ///< one SphereDistancesMap for all obstacles and one SphereDistancesLeaf below it (two nodes)
 };
 
 /// The tree over the 3-D point (plain vector space): the target on the root and the obstacles in the given shape.
@@ -150,6 +206,13 @@ inline RmpTree makeTree(const Problem& problem, Shape shape, bool curvature, Tar
   options.curvature_terms = curvature;
   RmpTree tree(3, options);
   tree.addLeaf(tree.root(), "target", std::make_shared<SoftTargetLeaf>(problem.goal, target));
+  if (shape == Shape::Batch) {
+    std::vector<double> radii;
+    for (const Sphere& s : problem.spheres) radii.push_back(s.radius);
+    const NodeId distances = tree.addTaskMap(tree.root(), "obstacles", std::make_shared<SphereDistancesMap>(problem.spheres));
+    tree.addLeaf(distances, "avoid", std::make_shared<SphereDistancesLeaf>(radii, obstacle));
+    return tree;
+  }
   for (std::size_t k = 0; k < problem.spheres.size(); ++k) {
     const Sphere& s = problem.spheres[k];
     const std::string name = "o" + std::to_string(k);

@@ -11,6 +11,7 @@ namespace rmpkit {
 Workspace::~Workspace() = default;
 Plugin::~Plugin() = default;
 GoalPolicy::~GoalPolicy() = default;
+DiagonalMetricLeaf::~DiagonalMetricLeaf() = default;
 MapReporting::~MapReporting() = default;
 WorldDrawing::~WorldDrawing() = default;
 ChannelReporting::~ChannelReporting() = default;

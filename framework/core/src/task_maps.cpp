@@ -72,7 +72,28 @@ std::string DistanceToPointMap::checkParent(const ParentSpace& parent) const {
   return needsVectorSpace(parent, static_cast<int>(center_.size()));
 }
 
+namespace {
+/// DistanceToPointMap::evaluate() on a space of fixed dimension N (3: a point): the same operations, unrolled.
+template <int N>
+bool distanceToPoint(const Eigen::VectorXd& center, const TaskMapInput& in, TaskMapOutput& out) {
+  using Vector = Eigen::Matrix<double, N, 1>;
+  const Vector diff = Eigen::Map<const Vector>(in.y.data()) - Eigen::Map<const Vector>(center.data());
+  const double distance = diff.norm();
+  if (!(distance > 0.0)) return false;  // the direction is undefined at the centre
+  const double inverse = 1.0 / distance;
+  const Eigen::Map<const Vector> yd(in.yd.data());
+  const Vector row = diff * inverse;
+  const double radial_speed = row.dot(yd);
+  out.x[0] = distance;
+  out.J.row(0) = row.transpose();
+  out.xd[0] = radial_speed;
+  out.Jdot_yd[0] = (yd.squaredNorm() - radial_speed * radial_speed) * inverse;
+  return true;
+}
+}  // namespace
+
 bool DistanceToPointMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspace*) const {
+  if (center_.size() == 3) return distanceToPoint<3>(center_, in, out);
   const double distance = (in.y - center_).norm();
   if (!(distance > 0.0)) return false;  // the direction is undefined at the centre
   const double inverse = 1.0 / distance;

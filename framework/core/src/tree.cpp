@@ -34,6 +34,7 @@ RmpTree::RmpTree(std::shared_ptr<const RobotModel> robot, TreeOptions options)
   root.dim = robot_->nv();
   root.position_dim = robot_->nq();
   nodes_.push_back(std::move(root));
+  pull_.push_back(PullKernel::Dynamic);
 }
 
 RmpTree::RmpTree(int root_dim, TreeOptions options) : options_(options) {
@@ -44,12 +45,21 @@ RmpTree::RmpTree(int root_dim, TreeOptions options) : options_(options) {
   root.type = "vector_space";
   root.dim = root.position_dim = root_dim;
   nodes_.push_back(std::move(root));
+  pull_.push_back(PullKernel::Dynamic);
 }
 
 ParentSpace RmpTree::parentSpace(NodeId id) const {
   const TreeNode& node = nodes_[id];
   return ParentSpace{node.position_dim, node.dim, id == 0, robot_.get()};
 }
+
+namespace {
+/// Whether Eigen's fixed-size products serve a map of `rows` x `cols` (the common small spaces: 3-D points and 6-D
+/// poses below a 3-D point, a 6-DoF floating base or a 7-DoF arm). Keep in step with pullFixedSize().
+bool fixedSizeKernel(int rows, int cols) {
+  return (rows == 3 || rows == 6) && (cols == 3 || cols == 6 || cols == 7);
+}
+}  // namespace
 
 NodeId RmpTree::addNode(NodeId parent, const std::string& name, TreeNode node, const char* what) {
   if (parent < 0 || parent >= static_cast<NodeId>(nodes_.size()))
@@ -72,7 +82,12 @@ NodeId RmpTree::addNode(NodeId parent, const std::string& name, TreeNode node, c
   node.path = path;
   node.parent = parent;
   const NodeId id = static_cast<NodeId>(nodes_.size());
+  const int parent_dim = parent_node.dim;
+  const PullKernel kernel = node.dim == 1                          ? PullKernel::Row
+                            : fixedSizeKernel(node.dim, parent_dim) ? PullKernel::Fixed
+                                                                    : PullKernel::Dynamic;
   nodes_.push_back(std::move(node));
+  pull_.push_back(kernel);
   nodes_[parent].children.push_back(id);
   return id;
 }
@@ -118,6 +133,7 @@ NodeId RmpTree::addLeaf(NodeId parent, const std::string& name, std::shared_ptr<
   node.dim = node.position_dim = dim;
   node.initial = options;
   node.goal = dynamic_cast<const GoalPolicy*>(leaf.get());
+  node.diagonal = dynamic_cast<const DiagonalMetricLeaf*>(leaf.get());
   node.leaf = std::move(leaf);
   return addNode(parent, name, std::move(node), "leaf");
 }
@@ -142,6 +158,7 @@ TreeData RmpTree::createData() const {
   data.M_.resize(n);
   data.MJ_tmp_.resize(n);
   data.status_.assign(n, NodeStatus::Active);
+  data.diagonal_.assign(n, 1);  // every M starts as zero
   data.fault_count_.assign(n, 0);
   data.faults_.reserve(n);
   data.workspace_.resize(n);
@@ -162,6 +179,7 @@ TreeData RmpTree::createData() const {
       data.f_tmp_[i] = Eigen::VectorXd::Zero(node.dim);
       data.MJ_tmp_[i] = Eigen::MatrixXd::Zero(node.dim, parent_dim);
     }
+    if (node.diagonal) data.f_tmp_[i] = Eigen::VectorXd::Zero(node.dim);  // the metric's diagonal m
     if (node.map) data.workspace_[i] = node.map->createWorkspace(parentSpace(node.parent));
     if (node.leaf) data.workspace_[i] = node.leaf->createWorkspace(node.dim);
     if (node.map) data.owners_.push_back(node.map);  // a workspace's code lives with its map or leaf
@@ -244,29 +262,199 @@ void RmpTree::pushforward(TreeData& data, const Eigen::Ref<const Eigen::VectorXd
   }
 }
 
+namespace {
+/// Sets a node's buffer to zero (a 1 x 1 one without a call to memset: most leaves below distances are 1-D).
+template <typename Buffer>
+void zero(Buffer& buffer) {
+  if (buffer.size() == 1)
+    buffer.data()[0] = 0.0;
+  else
+    buffer.setZero();
+}
+}  // namespace
+
 void RmpTree::evaluateLeaves(TreeData& data, double t) const {
   const Kinematics* kinematics = data.kinematics_.get();
   for (std::size_t i = 1; i < nodes_.size(); ++i) {
     const TreeNode& node = nodes_[i];
     if (node.kind != TreeNode::Kind::Leaf || data.status_[i] != NodeStatus::Active) continue;
-    data.f_[i].setZero();
-    data.M_[i].setZero();
     LeafInput in{data.x_[node.parent], data.xd_[node.parent], t, kinematics, data.operator_input_};
-    LeafOutput out{data.f_[i], data.M_[i]};
-    data.status_[i] = guarded([&] { return node.leaf->evaluate(in, out, data.workspace_[i].get()); });
-    if (data.status_[i] == NodeStatus::Active && !(finite(data.f_[i]) && finite(data.M_[i])))
-      data.status_[i] = NodeStatus::NonFinite;
+    Workspace* workspace = data.workspace_[i].get();
+    zero(data.f_[i]);
+    if (node.diagonal) {
+      // Only the diagonal: M's other entries are zero since createData() and nothing writes them.
+      Eigen::VectorXd& m = data.f_tmp_[i];
+      zero(m);
+      data.status_[i] = guarded([&] { return node.diagonal->evaluateDiagonal(in, data.f_[i], m, workspace); });
+      data.M_[i].diagonal() = m;
+      if (data.status_[i] == NodeStatus::Active && !(finite(data.f_[i]) && finite(m)))
+        data.status_[i] = NodeStatus::NonFinite;
+    } else {
+      zero(data.M_[i]);
+      LeafOutput out{data.f_[i], data.M_[i]};
+      data.status_[i] = guarded([&] { return node.leaf->evaluate(in, out, workspace); });
+      if (data.status_[i] == NodeStatus::Active && !(finite(data.f_[i]) && finite(data.M_[i])))
+        data.status_[i] = NodeStatus::NonFinite;
+    }
     if (data.status_[i] != NodeStatus::Active) data.recordFault(static_cast<NodeId>(i));
   }
 }
 
+namespace {
+/// Whether every entry of a square matrix off its diagonal is zero (a per-coordinate policy's metric).
+bool offDiagonalZero(const Eigen::MatrixXd& M) {
+  const Eigen::Index n = M.rows();
+  for (Eigen::Index c = 0; c < n; ++c)
+    if (M.col(c).head(c).cwiseAbs().sum() != 0.0 || M.col(c).tail(n - c - 1).cwiseAbs().sum() != 0.0) return false;
+  return true;
+}
+
+/// What pulling one task map back reads and writes: its J, M, f, J̇ẏ, scratch, and its parent's f and M.
+struct PullTerms {
+  const Eigen::MatrixXd& J;
+  const Eigen::MatrixXd& M;
+  const Eigen::VectorXd& f;
+  const Eigen::VectorXd& Jdot_yd;
+  Eigen::VectorXd& f_child;  // scratch: f − M J̇ẏ
+  Eigen::MatrixXd& MJ;       // scratch: M J
+  Eigen::VectorXd& f_parent;
+  Eigen::MatrixXd& M_parent;
+};
+
+/// A 1-D map (J one row j, metric m) into a parent of dimension N: f_p += α jᵀ(f − m J̇ẏ), M_p += α jᵀ(m j), entry
+/// by entry, j and m j copied first (so that the compiler knows the parent's buffers do not alias them).
+template <int N>
+void pullRowOf(const PullTerms& t, bool curvature, double alpha) {
+  double j[N], mj[N];
+  const double m = t.M(0, 0);
+  double f_child = t.f[0];
+  if (curvature) f_child -= m * t.Jdot_yd[0];
+  for (int a = 0; a < N; ++a) j[a] = t.J.data()[a], mj[a] = m * j[a];
+  double* f = t.f_parent.data();
+  for (int a = 0; a < N; ++a) f[a] += alpha * (j[a] * f_child);
+  double* M = t.M_parent.data();
+  for (int b = 0; b < N; ++b)
+    for (int a = 0; a < N; ++a) M[b * N + a] += alpha * (j[a] * mj[b]);
+}
+
+/// pullRowOf() for a parent of any dimension.
+void pullRow(const PullTerms& t, bool curvature, double alpha) {
+  const Eigen::Index n = t.J.cols();
+  if (n == 3) return pullRowOf<3>(t, curvature, alpha);
+  if (n == 6) return pullRowOf<6>(t, curvature, alpha);
+  if (n == 7) return pullRowOf<7>(t, curvature, alpha);
+  const double m = t.M(0, 0);
+  double f_child = t.f[0];
+  if (curvature) f_child -= m * t.Jdot_yd[0];
+  const double* j = t.J.data();
+  double* f = t.f_parent.data();
+  for (Eigen::Index a = 0; a < n; ++a) f[a] += alpha * (j[a] * f_child);
+  double* M = t.M_parent.data();
+  for (Eigen::Index b = 0; b < n; ++b) {
+    const double mj = m * j[b];
+    double* column = M + b * n;
+    for (Eigen::Index a = 0; a < n; ++a) column[a] += alpha * (j[a] * mj);
+  }
+}
+
+/// An R x C map with Eigen's fixed-size products (the buffers are contiguous, column-major).
+template <int R, int C>
+void pullFixed(const PullTerms& t, bool curvature, double alpha) {
+  using Jacobian = Eigen::Matrix<double, R, C>;
+  const Eigen::Map<const Jacobian> J(t.J.data());
+  const Eigen::Map<const Eigen::Matrix<double, R, R>> M(t.M.data());
+  Eigen::Matrix<double, R, 1> f_child = Eigen::Map<const Eigen::Matrix<double, R, 1>>(t.f.data());
+  if (curvature) f_child.noalias() -= M * Eigen::Map<const Eigen::Matrix<double, R, 1>>(t.Jdot_yd.data());
+  Eigen::Map<Eigen::Matrix<double, C, 1>> f_parent(t.f_parent.data());
+  Eigen::Map<Eigen::Matrix<double, C, C>> M_parent(t.M_parent.data());
+  f_parent.noalias() += alpha * (J.transpose() * f_child);
+  const Jacobian MJ = M * J;
+  M_parent.noalias() += alpha * (J.transpose() * MJ);
+}
+
+/// The fixed-size kernel of an R x C map (the sizes of fixedSizeKernel()).
+void pullFixedSize(const PullTerms& t, bool curvature, double alpha) {
+  const Eigen::Index rows = t.J.rows(), cols = t.J.cols();
+  if (rows == 3 && cols == 3) return pullFixed<3, 3>(t, curvature, alpha);
+  if (rows == 3 && cols == 6) return pullFixed<3, 6>(t, curvature, alpha);
+  if (rows == 3 && cols == 7) return pullFixed<3, 7>(t, curvature, alpha);
+  if (rows == 6 && cols == 3) return pullFixed<6, 3>(t, curvature, alpha);
+  if (rows == 6 && cols == 6) return pullFixed<6, 6>(t, curvature, alpha);
+  pullFixed<6, 7>(t, curvature, alpha);
+}
+
+/// A map of any number of rows with a diagonal metric m (one policy per row: distances, collision rows) into a
+/// parent of dimension P: row by row, f_p += α Σ_r j_rᵀ(f_r − m_r J̇ẏ_r), M_p += α Σ_r j_rᵀ(m_r j_r), O(rows P²).
+/// Rows with m_r = 0 and f_r − m_r J̇ẏ_r = 0 (beyond every policy's reach) add exact zeros and are skipped.
+template <int P>
+void pullDiagonalOf(const PullTerms& t, bool curvature, double alpha) {
+  using Vector = Eigen::Matrix<double, P, 1>;
+  const Eigen::Index rows = t.J.rows();
+  Vector f_sum = Vector::Zero();
+  Eigen::Matrix<double, P, P> M_sum = Eigen::Matrix<double, P, P>::Zero();
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const double m = t.M(r, r);
+    const double f_child = curvature ? t.f[r] - m * t.Jdot_yd[r] : t.f[r];
+    if (m == 0.0 && f_child == 0.0) continue;
+    const Vector j = t.J.row(r).transpose();
+    const Vector mj = m * j;
+    f_sum += j * f_child;
+    M_sum.noalias() += j.lazyProduct(mj.transpose());  // entry (a, b): j_a (m j_b), unrolled in registers
+  }
+  Eigen::Map<Vector>(t.f_parent.data()) += alpha * f_sum;
+  Eigen::Map<Eigen::Matrix<double, P, P>>(t.M_parent.data()) += alpha * M_sum;
+}
+
+/// Any size with dynamic products; a diagonal metric (e.g. per-row collision avoidance) is applied as one, which
+/// gives the same sums as the full product (the off-diagonal terms are exact zeros) for a fraction of the work.
+void pullDynamic(const PullTerms& t, bool diagonal, bool curvature, double alpha) {
+  if (diagonal) {
+    const Eigen::Index cols = t.J.cols();
+    if (cols == 3) return pullDiagonalOf<3>(t, curvature, alpha);
+    if (cols == 6) return pullDiagonalOf<6>(t, curvature, alpha);
+    if (cols == 7) return pullDiagonalOf<7>(t, curvature, alpha);
+  }
+  t.f_child = t.f;
+  if (curvature) {
+    if (diagonal)
+      t.f_child -= t.M.diagonal().cwiseProduct(t.Jdot_yd);
+    else
+      t.f_child.noalias() -= t.M * t.Jdot_yd;
+  }
+  t.f_parent.noalias() += alpha * (t.J.transpose() * t.f_child);
+  if (diagonal)
+    t.MJ.noalias() = t.M.diagonal().asDiagonal() * t.J;
+  else
+    t.MJ.noalias() = t.M * t.J;
+  t.M_parent.noalias() += alpha * (t.J.transpose() * t.MJ);
+}
+}  // namespace
+
+void RmpTree::pullMap(TreeData& data, NodeId i, double alpha) const {
+  const NodeId p = nodes_[i].parent;
+  const PullTerms terms{data.J_[i],       data.M_[i],       data.f_[i], data.Jdot_yd_[i],
+                        data.f_tmp_[i],   data.MJ_tmp_[i],  data.f_[p], data.M_[p]};
+  switch (pull_[i]) {
+    case PullKernel::Row: pullRow(terms, options_.curvature_terms, alpha); break;
+    case PullKernel::Fixed: pullFixedSize(terms, options_.curvature_terms, alpha); break;
+    case PullKernel::Dynamic: pullDynamic(terms, data.diagonal_[i] != 0, options_.curvature_terms, alpha); break;
+  }
+}
+
 void RmpTree::pullback(TreeData& data) const {
-  // Inner nodes start empty; a task map contributes only if at least one child did.
+  // Inner nodes start empty (a diagonal metric until a child adds more); a task map contributes only if at least
+  // one child did.
   std::vector<NodeStatus>& status = data.status_;
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     if (nodes_[i].kind == TreeNode::Kind::Leaf) continue;
-    data.f_[i].setZero();
-    data.M_[i].setZero();
+    zero(data.f_[i]);
+    // A task map whose metric was diagonal in the last pullback (tracked exactly for the Dynamic kernel's maps) holds
+    // zeros off the diagonal: only the diagonal needs clearing (n, not n² entries below many distance rows).
+    if (i != 0 && pull_[i] == PullKernel::Dynamic && data.diagonal_[i])
+      data.M_[i].diagonal().setZero();
+    else
+      zero(data.M_[i]);
+    data.diagonal_[i] = 1;
     if (status[i] == NodeStatus::Active && i != 0) status[i] = NodeStatus::NoContribution;
   }
   for (std::size_t i = nodes_.size() - 1; i >= 1; --i) {
@@ -276,32 +464,75 @@ void RmpTree::pullback(TreeData& data) const {
     const double alpha = data.weight_[i];
     if (node.kind == TreeNode::Kind::Leaf) {
       // A leaf acts on its parent's space itself: no map, no Jacobian, no curvature.
-      data.f_[p].noalias() += alpha * data.f_[i];
-      data.M_[p].noalias() += alpha * data.M_[i];
-      if (p != 0 && status[p] == NodeStatus::NoContribution) status[p] = NodeStatus::Active;
-      continue;
+      if (node.dim == 1) {
+        data.f_[p][0] += alpha * data.f_[i][0];
+        data.M_[p](0, 0) += alpha * data.M_[i](0, 0);
+      } else if (node.diagonal) {
+        data.f_[p].noalias() += alpha * data.f_[i];
+        data.M_[p].diagonal().noalias() += alpha * data.f_tmp_[i];  // the same sums: the rest adds zeros
+      } else {
+        data.f_[p].noalias() += alpha * data.f_[i];
+        data.M_[p].noalias() += alpha * data.M_[i];
+        // Only a task map's metric is read as diagonal (pullDynamic()), so only there is it checked.
+        if (p != 0 && data.diagonal_[p] && pull_[p] == PullKernel::Dynamic)
+          data.diagonal_[p] = offDiagonalZero(data.M_[i]) ? 1 : 0;
+      }
+    } else {
+      pullMap(data, static_cast<NodeId>(i), alpha);
+      if (nodes_[p].dim > 1) data.diagonal_[p] = 0;  // a pulled-back map fills its parent's metric
     }
-    Eigen::VectorXd& f_child = data.f_tmp_[i];
-    f_child = data.f_[i];
-    if (options_.curvature_terms) f_child.noalias() -= data.M_[i] * data.Jdot_yd_[i];
-    const Eigen::MatrixXd& J = data.J_[i];
-    data.f_[p].noalias() += alpha * (J.transpose() * f_child);
-    data.MJ_tmp_[i].noalias() = data.M_[i] * J;
-    data.M_[p].noalias() += alpha * (J.transpose() * data.MJ_tmp_[i]);
     if (p != 0 && status[p] == NodeStatus::NoContribution) status[p] = NodeStatus::Active;
   }
 }
+
+namespace {
+/// The Cholesky resolve of a root of fixed dimension N with the diagonal condition estimate, on the stack: q̈ =
+/// (sym(M) + λI)⁻¹ f. False (nothing written but the estimate) if the factorisation fails or the estimate exceeds
+/// max_condition, as in the dynamic path; the caller then takes the pseudo-inverse.
+template <int N>
+bool choleskyFixed(const Eigen::MatrixXd& M_root, const Eigen::VectorXd& f, const TreeOptions& options,
+                   Eigen::VectorXd& qdd, ResolveReport& report) {
+  using Matrix = Eigen::Matrix<double, N, N>;
+  const Eigen::Map<const Matrix> M(M_root.data());
+  Matrix regularized = 0.5 * (M + M.transpose());
+  regularized.diagonal().array() += options.regularization;
+  const Eigen::LLT<Matrix> llt(regularized);
+  if (llt.info() != Eigen::Success) return false;
+  const auto diagonal = llt.matrixLLT().diagonal();
+  const double ratio = diagonal.maxCoeff() / diagonal.minCoeff();
+  const double condition = ratio * ratio;
+  report.condition_number = condition;
+  if (!(std::isfinite(condition) && condition > 0.0 && condition <= options.max_condition)) return false;
+  Eigen::Map<Eigen::Matrix<double, N, 1>> solution(qdd.data());
+  solution = Eigen::Map<const Eigen::Matrix<double, N, 1>>(f.data());
+  llt.solveInPlace(solution);
+  return true;
+}
+
+/// choleskyFixed() for the common small roots (a 3-D point, a 6-DoF floating base, a 7-DoF arm); false otherwise.
+bool choleskyFixedSize(int n, const Eigen::MatrixXd& M, const Eigen::VectorXd& f, const TreeOptions& options,
+                       Eigen::VectorXd& qdd, ResolveReport& report, bool& handled) {
+  handled = options.condition_estimate == ConditionEstimate::CholeskyDiagonal && (n == 3 || n == 6 || n == 7);
+  if (!handled) return false;
+  if (n == 3) return choleskyFixed<3>(M, f, options, qdd, report);
+  if (n == 6) return choleskyFixed<6>(M, f, options, qdd, report);
+  return choleskyFixed<7>(M, f, options, qdd, report);
+}
+}  // namespace
 
 void RmpTree::resolve(TreeData& data) const {
   const int n = nodes_[0].dim;
   ResolveReport& report = data.report_;
   report = ResolveReport{};
-  // Symmetrise: J^T M J is symmetric in exact arithmetic only.
-  data.regularized_ = 0.5 * (data.M_[0] + data.M_[0].transpose());
-  data.regularized_.diagonal().array() += options_.regularization;
-  data.llt_->compute(data.regularized_);
-  bool solved = false;
-  if (data.llt_->info() == Eigen::Success) {
+  bool fixed_size = false;
+  bool solved = choleskyFixedSize(n, data.M_[0], data.f_[0], options_, data.qdd_, report, fixed_size);
+  if (!fixed_size) {
+    // Symmetrise: J^T M J is symmetric in exact arithmetic only.
+    data.regularized_ = 0.5 * (data.M_[0] + data.M_[0].transpose());
+    data.regularized_.diagonal().array() += options_.regularization;
+    data.llt_->compute(data.regularized_);
+  }
+  if (!fixed_size && data.llt_->info() == Eigen::Success) {
     const auto diagonal = data.llt_->matrixLLT().diagonal();
     double condition;
     if (options_.condition_estimate == ConditionEstimate::Exact) {

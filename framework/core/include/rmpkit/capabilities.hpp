@@ -28,6 +28,18 @@ class GoalPolicy {
   virtual double reachTolerance() const = 0;
 };
 
+/// A leaf whose metric is diagonal (one policy per coordinate, e.g. avoidance per distance row). The tree then asks it
+/// for f and diag(M) alone, checks and pulls back O(n) numbers instead of an n x n matrix, and keeps M(id) equal to
+/// diag(m). Both entry points must give the same f and M (the conformance of such a leaf checks it).
+class DiagonalMetricLeaf {
+ public:
+  virtual ~DiagonalMetricLeaf();
+  /// Writes f = M a and the metric's diagonal m (both pre-sized to the leaf's dimension and zeroed by the tree);
+  /// returns false if it cannot, like LeafPolicy::evaluate(). No allocation, no throw.
+  virtual bool evaluateDiagonal(const LeafInput& in, Eigen::Ref<Eigen::VectorXd> f, Eigen::Ref<Eigen::VectorXd> m,
+                                Workspace* workspace) const = 0;
+};
+
 /// One figure a task map reports after a step, for the run's summary (e.g. the smallest clearance).
 struct StepMetric {
   enum class Combine { Min, Max, Mean };  ///< how a run combines the steps' values

@@ -98,7 +98,8 @@ struct LeafOutput {
 };
 
 /// A leaf RMP. Configured once, then const; evaluate() must not allocate or throw.
-/// Optional capabilities (rmpkit/capabilities.hpp): GoalPolicy for a leaf that drives towards a goal (a target).
+/// Optional capabilities (rmpkit/capabilities.hpp): GoalPolicy for a leaf that drives towards a goal (a target),
+/// DiagonalMetricLeaf for a leaf whose metric is diagonal (pulled back in O(n)).
 class LeafPolicy : public Plugin {
  public:
   /// Dimension of the task space it acts on, or kAnyDimension to take its parent's.

@@ -65,6 +65,7 @@ struct TreeNode {
   std::shared_ptr<const LeafPolicy> leaf;  ///< set for Kind::Leaf
   const GoalPolicy* goal = nullptr;        ///< the leaf as a target (a leaf with a goal), or null; found once
   const MapReporting* reporting = nullptr; ///< the map's reporting capability, or null; found once
+  const DiagonalMetricLeaf* diagonal = nullptr;  ///< the leaf as one with a diagonal metric, or null; found once
 };
 
 /// Why a node did not contribute to a step.
@@ -143,6 +144,7 @@ class TreeData {
   std::vector<Eigen::VectorXd> x_, xd_, Jdot_yd_, f_, f_tmp_;
   std::vector<Eigen::MatrixXd> J_, M_, MJ_tmp_;
   std::vector<NodeStatus> status_;
+  std::vector<std::uint8_t> diagonal_;  // per inner node: its M of this pullback has only diagonal entries
   std::vector<std::uint64_t> fault_count_;
   std::vector<NodeId> faults_;  // capacity reserved for every node
   std::vector<std::unique_ptr<Workspace>> workspace_;
@@ -214,10 +216,20 @@ class RmpTree {
 
  private:
   NodeId addNode(NodeId parent, const std::string& name, TreeNode node, const char* what);
+  /// Adds α Jᵀ(f − M J̇ẏ) and α Jᵀ M J of task-map node i to its parent's f and M (its kernel: see pull_).
+  void pullMap(TreeData& data, NodeId i, double alpha) const;
+
+  /// How a task map's RMP is pulled back, chosen once when it is added from its and its parent's dimensions.
+  enum class PullKernel : std::uint8_t {
+    Row,      ///< a 1-D map (a distance): J is one row, the metric a scalar; a rank-one update
+    Fixed,    ///< small fixed sizes (3 or 6 rows, 3, 6 or 7 columns): Eigen's fixed-size products
+    Dynamic   ///< any other size: dynamic products, with a diagonal metric (a per-row policy) exploited
+  };
 
   std::shared_ptr<const RobotModel> robot_;
   TreeOptions options_;
   std::vector<TreeNode> nodes_;
+  std::vector<PullKernel> pull_;  // per node (used for task maps)
 };
 
 }  // namespace rmpkit
