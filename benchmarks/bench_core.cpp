@@ -1,4 +1,5 @@
 // Core costs: one kinematics pass per robot, frame Jacobian and J̇v reads, and one full control step.
+#include <ctime>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -91,8 +92,52 @@ void pointObstaclesTree(benchmark::State& state, po::Shape shape, bool curvature
   for (auto _ : state) benchmark::DoNotOptimize(tree.step(data, x, xd, 0.0).data());
 }
 
+/// This thread's CPU time (s): what it ran, whatever else the core ran meanwhile.
+double threadSeconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+/// Both in one loop, in blocks of 256 steps each, alternating, timed by the thread's CPU clock: the ratio tree / flat
+/// measured within milliseconds, robust to a shared machine's changes of speed and to preemption (counters: flat_ns
+/// and tree_ns of CPU time per step, and their ratio).
+void pointObstaclesRatio(benchmark::State& state, po::Shape shape, bool curvature) {
+  constexpr int kBlock = 256;
+  const po::Problem problem = po::makeProblem(static_cast<int>(state.range(0)));
+  const RmpTree tree = po::makeTree(problem, shape, curvature);
+  TreeData data = tree.createData();
+  const Eigen::VectorXd x = problem.x, xd = problem.xd;
+  double flat = 0.0, stepped = 0.0;
+  for (auto _ : state) {
+    const double start = threadSeconds();
+    for (int k = 0; k < kBlock; ++k) benchmark::DoNotOptimize(po::flatAcceleration(problem, curvature));
+    const double middle = threadSeconds();
+    for (int k = 0; k < kBlock; ++k) benchmark::DoNotOptimize(tree.step(data, x, xd, 0.0).data());
+    const double end = threadSeconds();
+    flat += middle - start;
+    stepped += end - middle;
+  }
+  const double steps = static_cast<double>(state.iterations()) * kBlock;
+  state.counters["flat_ns"] = 1e9 * flat / steps;
+  state.counters["tree_ns"] = 1e9 * stepped / steps;
+  state.counters["ratio"] = stepped / flat;
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(pointObstaclesRatio, map_and_leaf_curvature_off, po::Shape::MapAndLeaf, false)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesRatio, one_leaf_curvature_off, po::Shape::OneLeaf, false)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesRatio, batch_curvature_off, po::Shape::Batch, false)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesRatio, map_and_leaf_curvature_on, po::Shape::MapAndLeaf, true)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesRatio, one_leaf_curvature_on, po::Shape::OneLeaf, true)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
+BENCHMARK_CAPTURE(pointObstaclesRatio, batch_curvature_on, po::Shape::Batch, true)
+    ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
 BENCHMARK_CAPTURE(pointObstaclesFlat, curvature_off, false)->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
 BENCHMARK_CAPTURE(pointObstaclesTree, map_and_leaf_curvature_off, po::Shape::MapAndLeaf, false)
     ->ArgName("obstacles")->Arg(1)->Arg(10)->Arg(100);
