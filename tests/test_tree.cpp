@@ -568,7 +568,8 @@ TEST_CASE("a diagonal-metric leaf is pulled back as its full metric is, and its 
     RmpTree diagonal(3, options), full(3, options);
     const NodeId map = diagonal.addTaskMap(diagonal.root(), "obstacles", distances);
     const NodeId leaf = diagonal.addLeaf(map, "avoid", avoid);
-    full.addLeaf(full.addTaskMap(full.root(), "obstacles", distances), "avoid", std::make_shared<FullMetricView>(avoid));
+    const NodeId full_map = full.addTaskMap(full.root(), "obstacles", distances);
+    full.addLeaf(full_map, "avoid", std::make_shared<FullMetricView>(avoid));
     REQUIRE(diagonal.node(leaf).diagonal != nullptr);
     TreeData diagonal_data = diagonal.createData(), full_data = full.createData();
     const Eigen::VectorXd expected = full.step(full_data, x, xd, 0.0);

@@ -209,7 +209,8 @@ inline RmpTree makeTree(const Problem& problem, Shape shape, bool curvature, Tar
   if (shape == Shape::Batch) {
     std::vector<double> radii;
     for (const Sphere& s : problem.spheres) radii.push_back(s.radius);
-    const NodeId distances = tree.addTaskMap(tree.root(), "obstacles", std::make_shared<SphereDistancesMap>(problem.spheres));
+    const NodeId distances =
+        tree.addTaskMap(tree.root(), "obstacles", std::make_shared<SphereDistancesMap>(problem.spheres));
     tree.addLeaf(distances, "avoid", std::make_shared<SphereDistancesLeaf>(radii, obstacle));
     return tree;
   }
