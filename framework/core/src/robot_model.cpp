@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -307,8 +308,10 @@ void checkNoLoop(const LinkIndex& links, const std::string& source, std::vector<
     while (true) {
       const auto joint = links.joint_of_child.find(link);
       if (joint == links.joint_of_child.end()) break;
-      const char* parent = joint->second->FirstChildElement("parent")->Attribute("link");
-      link = parent ? parent : "";
+      const TiXmlElement* parent_element = joint->second->FirstChildElement("parent");  // absent: reported already
+      const char* parent = parent_element ? parent_element->Attribute("link") : nullptr;
+      if (parent == nullptr) break;
+      link = parent;
       if (link == start) {
         if (reported.count(start) != 0) break;
         std::string cycle = start;  // parent -> child
@@ -405,10 +408,46 @@ std::optional<std::string> xacroProblem(const TiXmlElement* robot, const std::st
   return std::nullopt;
 }
 
+/// The offset of the first byte that is not part of well-formed UTF-8 text (a NUL, a stray continuation byte, a
+/// sequence cut short, an overlong or surrogate form), or npos. TinyXML 2.6 trusts lead bytes and reads past the end
+/// of a text that ends inside a sequence, so the text is checked before it is handed over.
+std::size_t firstInvalidUtf8(const std::string& text) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char lead = byte(i);
+    const std::size_t length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3 : (lead >> 3) == 0x1E ? 4 : 0;
+    if (lead == 0 || length == 0 || (length == 2 && lead < 0xC2) || (length == 4 && lead > 0xF4) ||
+        i + length > text.size())
+      return i;
+    for (std::size_t k = 1; k < length; ++k)
+      if ((byte(i + k) >> 6) != 0x2) return i;
+    if (length == 3) {
+      const unsigned char second = byte(i + 1);
+      if ((lead == 0xE0 && second < 0xA0) || (lead == 0xED && second >= 0xA0)) return i;  // overlong, surrogate
+    }
+    if (length == 4) {
+      const unsigned char second = byte(i + 1);
+      if ((lead == 0xF0 && second < 0x90) || (lead == 0xF4 && second >= 0x90)) return i;  // overlong, past U+10FFFF
+    }
+    i += length;
+  }
+  return std::string::npos;
+}
+
 /// Checks the URDF text for the problems users make most, each with its line and column; the text urdfdom is to
 /// parse (infinite bounds replaced) in *urdfdom_xml when the check rewrote it.
 UrdfCheck precheckUrdf(const std::string& xml, const std::string& source, std::string* urdfdom_xml) {
   UrdfCheck check;
+  if (const std::size_t bad = firstInvalidUtf8(xml); bad != std::string::npos) {
+    const std::size_t line_start = bad == 0 ? 0 : xml.rfind('\n', bad - 1) + 1;  // npos + 1 = 0 on the first line
+    const long line = 1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(bad), '\n');
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(xml[bad]));
+    check.errors.push_back(source + ":" + std::to_string(line) + ":" + std::to_string(bad - line_start + 1) +
+                           ": error: not UTF-8 text: byte " + hex + " at offset " + std::to_string(bad) +
+                           " (is it a URDF file?)");
+    return check;
+  }
   TiXmlDocument document;
   document.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (document.Error()) {
