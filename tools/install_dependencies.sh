@@ -19,6 +19,7 @@ packages=(
   liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev libtinyxml-dev
   catch2 libbenchmark-dev
   libassimp-dev          # mesh files other than STL and OBJ (Collada .dae of ROS robots, PLY, ...), read by assimp
+  libqhull-dev           # convex hulls of mesh collision bodies and obstacles (map/collision's meshes: hull, hull: true)
   python3-matplotlib     # rmpkit plot: the figures of runs and studies (tools/rmpkit_plot.py)
   libsdl2-dev            # input/gamepad: joysticks, gamepads and space mice for rmpkit live (SDL2 2.26)
   pybind11-dev python3-dev  # the Python module (python/): pybind11's headers and Python's (pybind11-dev does not pull them)

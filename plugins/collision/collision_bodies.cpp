@@ -23,7 +23,7 @@ ParameterError unresolvedMesh(const CollisionBody& body, const std::string& link
                             " the link's bodies by primitives in robot.collision_bodies");
 }
 
-Shape shapeOfBody(const CollisionBody& body, CylinderAs cylinders, const std::string& link) {
+Shape shapeOfBody(const CollisionBody& body, CylinderAs cylinders, MeshAs meshes, const std::string& link) {
   Shape shape;
   shape.origin = body.origin;
   shape.radius = body.radius;
@@ -41,14 +41,24 @@ Shape shapeOfBody(const CollisionBody& body, CylinderAs cylinders, const std::st
       shape.half_size = 0.5 * body.box_size;
       break;
     case CollisionBody::Shape::Mesh: {
-      shape.kind = Shape::Kind::Mesh;
       if (body.mesh_path.empty()) throw unresolvedMesh(body, link);
+      std::shared_ptr<const TriangleMesh> mesh;
       try {
-        shape.mesh = std::make_shared<const TriangleMesh>(loadMesh(body.mesh_path, body.mesh_scale));
+        mesh = std::make_shared<const TriangleMesh>(loadMesh(body.mesh_path, body.mesh_scale));
       } catch (const MeshError& problem) {
         throw ParameterError("", "collision body '" + body.name + "' of link '" + link + "': cannot read mesh file '" +
                                      body.mesh_path + "': " + problem.what(),
                              "replace the link's bodies by primitives in robot.collision_bodies");
+      }
+      try {
+        const Pose origin = shape.origin;
+        shape = meshShape(std::move(mesh), meshes == MeshAs::Hull);
+        shape.origin = origin;
+      } catch (const Error& problem) {
+        throw ParameterError("", "collision body '" + body.name + "' of link '" + link + "': mesh file '" +
+                                     body.mesh_path + "': " + problem.what(),
+                             "collide with its triangles (meshes: mesh), or replace the link's bodies by primitives "
+                             "in robot.collision_bodies");
       }
       break;
     }
@@ -66,9 +76,15 @@ Shape shapeOfObstacle(const ObstacleConfig& obstacle) {
   if (obstacle.type == "box") shape.kind = Shape::Kind::Box, shape.half_size = 0.5 * p.vector("size");
   if (obstacle.type == "plane") shape.kind = Shape::Kind::Plane;
   if (obstacle.type == "mesh") {
-    shape.kind = Shape::Kind::Mesh;
-    shape.mesh = obstacle.mesh ? obstacle.mesh
-                               : std::make_shared<const TriangleMesh>(loadMesh(p.string("file"), p.vector("scale")));
+    auto mesh = obstacle.mesh ? obstacle.mesh
+                              : std::make_shared<const TriangleMesh>(loadMesh(p.string("file"), p.vector("scale")));
+    try {
+      shape = meshShape(std::move(mesh), p.has("hull") && p.boolean("hull"));
+    } catch (const Error& problem) {
+      throw ParameterError("", "obstacle '" + obstacle.name + "': mesh file '" + p.string("file") + "': " +
+                                   problem.what(),
+                           "set hull: false to collide with its triangles");
+    }
   }
   if (p.has("radius")) shape.radius = p.number("radius");
   if (p.has("length")) shape.half_length = 0.5 * p.number("length");
@@ -77,6 +93,23 @@ Shape shapeOfObstacle(const ObstacleConfig& obstacle) {
 }
 
 }  // namespace
+
+Shape meshShape(std::shared_ptr<const TriangleMesh> mesh, bool hull) {
+  Shape shape;
+  shape.kind = Shape::Kind::Mesh;
+  if (hull) {
+    auto convex = std::make_shared<const ConvexHull>(convexHull(*mesh));
+    auto triangles = std::make_shared<TriangleMesh>();
+    triangles->vertices = convex->vertices;
+    triangles->triangles = convex->triangles;
+    shape.mesh = std::move(triangles);
+    shape.hull = std::move(convex);
+  } else {
+    shape.closed = isClosedMesh(*mesh);
+    shape.mesh = std::move(mesh);
+  }
+  return shape;
+}
 
 std::vector<int> rigidGroups(const RobotModel& robot) {
   std::vector<int> group(robot.links().size());
@@ -91,7 +124,7 @@ std::vector<int> rigidGroups(const RobotModel& robot) {
   return group;
 }
 
-std::vector<Body> buildBodies(const RobotModel& robot, const World* world, CylinderAs cylinders) {
+std::vector<Body> buildBodies(const RobotModel& robot, const World* world, CylinderAs cylinders, MeshAs meshes) {
   const std::vector<int> group = rigidGroups(robot);
   std::vector<Body> bodies;
   for (const auto& body : robotBodies(world, robot)) {
@@ -101,7 +134,7 @@ std::vector<Body> buildBodies(const RobotModel& robot, const World* world, Cylin
     b.link = body.link;
     b.group = group[body.link];
     b.moves = !robot.links()[body.link].support_joints.empty();
-    b.shape = shapeOfBody(body, cylinders, link);
+    b.shape = shapeOfBody(body, cylinders, meshes, link);
     bodies.push_back(std::move(b));
   }
   return bodies;

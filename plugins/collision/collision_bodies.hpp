@@ -41,16 +41,27 @@ enum class CylinderAs {
   Cylinder,          ///< kept a cylinder: its pairs go to FCL
 };
 
+/// How the robot's mesh bodies collide (parameter 'meshes').
+enum class MeshAs {
+  Mesh,  ///< by their triangles (FCL's bounding-volume tree); a closed mesh has an inside
+  Hull,  ///< by their convex hull (FCL Convex: GJK, EPA): faster, and a signed distance inside
+};
+
+/// The mesh shape of a loaded mesh: its convex hull (hull true) or its triangles with closed = isClosedMesh(); throws
+/// Error (from convexHull) when a hull is asked of vertices that span no volume.
+Shape meshShape(std::shared_ptr<const TriangleMesh> mesh, bool hull);
+
 /// Rigid group of every link (index: link): links joined by fixed joints share one, named by its topmost link.
 std::vector<int> rigidGroups(const RobotModel& robot);
 
 /// The robot's bodies for a world (robotBodies(world, robot): overrides applied), named "link/element", each with its
-/// link's rigid group and whether a moving joint lies between it and the root; throws ParameterError for a mesh
-/// element that cannot be resolved or read.
-std::vector<Body> buildBodies(const RobotModel& robot, const World* world, CylinderAs cylinders);
+/// link's rigid group and whether a moving joint lies between it and the root, mesh elements as meshes or hulls;
+/// throws ParameterError for a mesh element that cannot be resolved or read, or whose hull cannot be made.
+std::vector<Body> buildBodies(const RobotModel& robot, const World* world, CylinderAs cylinders,
+                              MeshAs meshes = MeshAs::Mesh);
 
-/// The world's obstacles in file order (their meshes as loaded; a box's box_slack for the broad phase), or none
-/// without a world.
+/// The world's obstacles in file order (their meshes as loaded, as hulls where `hull: true`; a box's box_slack for
+/// the broad phase), or none without a world; throws ParameterError for a hull that cannot be made.
 std::vector<Obstacle> buildObstacles(const World* world);
 
 /// World pose of a shape's frame, T_world,owner · T_owner,shape (m, rotation).

@@ -43,6 +43,9 @@ void CollisionMap::Settings::declare(ParamFields<Settings>& f) {
             {"cylinder", CylinderAs::Cylinder}},
            "URDF cylinders as capsules of the same length, as capsules enclosing them (both exact without FCL), "
            "or as cylinders (FCL)");
+  f.choice("meshes", &S::meshes, {{"mesh", MeshAs::Mesh}, {"hull", MeshAs::Hull}},
+           "the robot's mesh bodies by their triangles (a closed mesh has an inside) or by their convex hulls "
+           "(faster; a signed distance inside); a mesh obstacle chooses with its own 'hull' key");
   f.integer("max_active_pairs", &S::max_active_pairs,
             "rows of the map: at most this many pairs act per step (the nearest)", "").min(1).max(4096);
   f.integer("always_overlapping_samples", &S::always_overlapping_samples,
@@ -60,7 +63,7 @@ CollisionMap::CollisionMap(const PluginContext& context) : settings_(ParamFields
   if (!context.robot) throw ParameterError("", "needs a robot, and this tree has none");
   const RobotModel& robot = *context.robot;
   nv_ = robot.nv();
-  bodies_ = buildBodies(robot, context.world, settings_.cylinders);
+  bodies_ = buildBodies(robot, context.world, settings_.cylinders, settings_.meshes);
   if (settings_.world) obstacles_ = buildObstacles(context.world);
   PairPlanOptions options;
   options.allowed = allowedLinkPairs(robot, settings_.allowed);

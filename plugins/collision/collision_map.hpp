@@ -34,11 +34,12 @@ class CollisionMap : public TaskMap, public MapReporting {
     bool self_collision = true;              ///< check pairs of robot bodies on non-adjacent links
     std::vector<std::string> allowed;        ///< link pairs never checked, each "link_a link_b"
     CylinderAs cylinders = CylinderAs::Capsule;  ///< how URDF cylinders become shapes
+    MeshAs meshes = MeshAs::Mesh;            ///< how the robot's mesh bodies collide: triangles or convex hulls
     long long max_active_pairs = 32;         ///< rows of the map
     int always_overlapping_samples = 200;    ///< configurations of the always-overlapping test (0: none)
     bool culling = true;                     ///< bounding-sphere broad phase on (off: every pair reaches the narrow phase)
-    /// influence_radius (m), world, self_collision, allowed, cylinders, max_active_pairs, always_overlapping_samples,
-    /// culling.
+    /// influence_radius (m), world, self_collision, allowed, cylinders, meshes, max_active_pairs,
+    /// always_overlapping_samples, culling.
     static void declare(ParamFields<Settings>& f);
   };
   /// The schema of Settings.

@@ -18,6 +18,7 @@
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/geometry/shape/utility.h>
@@ -34,6 +35,7 @@
 #include <fcl/narrowphase/detail/traversal/distance/mesh_shape_distance_traversal_node.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 #include <vector>
@@ -47,7 +49,11 @@ using Solver = fcl::detail::GJKSolver_indep<double>;
 struct FclObject::Impl {
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
   Shape::Kind kind = Shape::Kind::Sphere;
-  bool is_mesh = false;
+  bool is_mesh = false;  ///< a bounding-volume tree of triangles (not a hull)
+  std::shared_ptr<const ConvexHull> hull;  ///< set for a mesh taken as its hull (geometry is an fcl::Convexd)
+  std::shared_ptr<const TriangleMesh> mesh;  ///< a closed mesh's triangles, for the inside test (else null)
+  Eigen::Vector3d low = Eigen::Vector3d::Zero(), high = Eigen::Vector3d::Zero();  ///< a closed mesh's bounding box (m)
+  Eigen::Vector3d probe = Eigen::Vector3d::Zero();  ///< a point inside the shape, in its frame (m): origin or hull centroid
   fcl::OBBRSSd local_bv;  ///< a primitive's bounding volume in its own frame (what FCL fits in the world frame)
   std::shared_ptr<fcl::Sphered> centre;  ///< a sphere's centre (radius 0), for its distance to a mesh
   fcl::OBBRSSd centre_bv;                ///< the centre's bounding volume in its own frame
@@ -80,6 +86,22 @@ FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
       break;
     case Shape::Kind::Box: impl_->geometry = std::make_shared<fcl::Boxd>(2.0 * shape.half_size); break;  // full sides
     case Shape::Kind::Mesh: {
+      if (shape.hull) {
+        auto vertices = std::make_shared<const std::vector<Eigen::Vector3d>>(shape.hull->vertices);
+        auto faces = std::make_shared<std::vector<int>>();
+        for (const auto& t : shape.hull->triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+        impl_->geometry = std::make_shared<fcl::Convexd>(vertices, static_cast<int>(shape.hull->triangles.size()),
+                                                         std::shared_ptr<const std::vector<int>>(faces));
+        impl_->hull = shape.hull;
+        for (const auto& v : *vertices) impl_->probe += v / static_cast<double>(vertices->size());
+        fcl::fit(vertices->data(), static_cast<int>(vertices->size()), impl_->local_bv);
+        break;
+      }
+      if (shape.closed) {
+        impl_->mesh = shape.mesh;
+        impl_->low = impl_->high = shape.mesh->vertices[0];
+        for (const auto& v : shape.mesh->vertices) impl_->low = impl_->low.cwiseMin(v), impl_->high = impl_->high.cwiseMax(v);
+      }
       auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
       std::vector<fcl::Triangle> triangles;
       triangles.reserve(shape.mesh->triangles.size());
@@ -137,9 +159,13 @@ fcl::Transform3d transform(const Pose& pose) {
   return tf;
 }
 
-/// Calls f with the object's primitive as its FCL type (not at all for a mesh: never asked for).
+/// Calls f with the object's primitive (or hull) as its FCL type (not at all for a mesh: never asked for).
 template <typename F>
 void withPrimitive(const FclObject::Impl& o, F&& f) {
+  if (o.hull) {
+    f(static_cast<const fcl::Convexd&>(*o.geometry));
+    return;
+  }
   switch (o.kind) {
     case Shape::Kind::Sphere: f(static_cast<const fcl::Sphered&>(*o.geometry)); break;
     case Shape::Kind::Capsule: f(static_cast<const fcl::Capsuled&>(*o.geometry)); break;
@@ -233,9 +259,12 @@ bool intersect(const A& s1, const fcl::Transform3d& tf1, const B& s2, const fcl:
   }
 }
 
-/// Whether FCL answers an overlap of these two primitives by GJK and EPA (no sphere, not box-box: kOwnRoutine).
-bool byEpa(Shape::Kind a, Shape::Kind b) {
-  return a != Shape::Kind::Sphere && b != Shape::Kind::Sphere && !(a == Shape::Kind::Box && b == Shape::Kind::Box);
+/// Whether FCL answers an overlap of these two primitives by GJK and EPA (a hull, or: no sphere, not box-box:
+/// kOwnRoutine).
+bool byEpa(const FclObject::Impl& a, const FclObject::Impl& b) {
+  if (a.hull || b.hull) return true;
+  return a.kind != Shape::Kind::Sphere && b.kind != Shape::Kind::Sphere &&
+         !(a.kind == Shape::Kind::Box && b.kind == Shape::Kind::Box);
 }
 
 /// The contact that fcl::collide keeps with num_max_contacts = 1 (ShapeCollisionTraversalNode::leafTesting: the
@@ -247,24 +276,15 @@ const fcl::ContactPointd* deepest(const std::vector<fcl::ContactPointd>& contact
   return best;
 }
 
-/// fcl::distance of first and second (a mesh first), or for a mesh and a primitive the traversal of
-/// meshPrimitiveDistance (reference: always fcl::distance): the distance of FCL's two nearest points (m, −1 when
-/// primitives overlap). centre_radius: the radius (m) of a sphere measured by its centre against a mesh, else 0.
+/// fcl::distance of first and second (a mesh first), or for a mesh and a primitive (not a sphere: see
+/// sphereSolidDistance) the traversal of meshPrimitiveDistance (reference: always fcl::distance): the distance of
+/// FCL's two nearest points (m, −1 when primitives overlap).
 double fclSeparation(const FclObject& first, const fcl::Transform3d& tf_first, const FclObject& second,
-                     const fcl::Transform3d& tf_second, FclScratch::Impl& s, bool reference, double& centre_radius) {
-  centre_radius = 0.0;
+                     const fcl::Transform3d& tf_second, FclScratch::Impl& s, bool reference) {
   if (reference || !first.impl().is_mesh || second.impl().is_mesh)
     return fcl::distance(first.impl().geometry.get(), tf_first, second.impl().geometry.get(), tf_second, s.request,
                          s.result);
   const auto& model = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(*first.impl().geometry);
-  if (second.impl().kind == Shape::Kind::Sphere) {
-    // A sphere by its centre's distance minus its radius, the same distance wherever it is positive: FCL 0.7's
-    // sphere–triangle routine (sphere_triangle-inl.h) leaves the distance and the points unset when the sphere
-    // cuts a triangle, and its traversal reads them; the centre cuts none but where it lies on the surface.
-    centre_radius = second.impl().radius;
-    return meshPrimitiveDistance(model, tf_first, *second.impl().centre, second.impl().centre_bv, tf_second, s.request,
-                                 s.result);
-  }
   double d = 0.0;
   withPrimitive(second.impl(), [&](const auto& primitive) {
     d = meshPrimitiveDistance(model, tf_first, primitive, second.impl().local_bv, tf_second, s.request, s.result);
@@ -285,7 +305,7 @@ void overlapGeometry(const FclObject& a, const Pose& pose_a, const FclObject& b,
     if (s.collision_result.numContacts() > 0) {
       const auto& c = s.collision_result.getContact(0);
       reference_contact = fcl::ContactPointd(c.normal, c.pos, c.penetration_depth);
-      if (byEpa(a.impl().kind, b.impl().kind)) {  // FCL 0.7's two errors of GJK/EPA contacts, corrected (intersect())
+      if (byEpa(a.impl(), b.impl())) {  // FCL 0.7's two errors of GJK/EPA contacts, corrected (intersect())
         reference_contact.normal = tf_a.linear() * c.normal;
         reference_contact.penetration_depth = -c.penetration_depth;
       }
@@ -309,23 +329,94 @@ void overlapGeometry(const FclObject& a, const Pose& pose_a, const FclObject& b,
   out.c_b = out.witness_b = contact->pos;
 }
 
+/// Of two readings of FCL's nearest point p_solid (world, or the solid's own frame: FCL 0.7 returns either, by pair
+/// kind), the world point that lies `apart` (m) from the point q (world).
+Eigen::Vector3d worldReading(const Eigen::Vector3d& p_solid, const Pose& pose_solid, const Eigen::Vector3d& q,
+                             double apart) {
+  const Eigen::Vector3d moved = pose_solid.transformPoint(p_solid);
+  return std::abs((moved - q).norm() - apart) < std::abs((p_solid - q).norm() - apart) ? moved : p_solid;
+}
+
+/// The centre c (world) of a sphere against a hull or a mesh: the signed distance of c to the solid's surface (m;
+/// negative inside a hull or a closed mesh), the surface point nearest to c, and ∂/∂c of that distance (unit; left
+/// as given where c lies on the surface). A hull inside: its nearest face plane (exact); else FCL's distance of
+/// the centre (a sphere of radius 0), its sign from the winding number for a closed mesh.
+double centreSignedDistance(const FclObject::Impl& solid, const Pose& pose_solid, const FclObject::Impl& sphere,
+                            const Eigen::Vector3d& c, FclScratch::Impl& s, bool reference, Eigen::Vector3d& surface,
+                            Eigen::Vector3d& gradient) {
+  const Eigen::Vector3d local = pose_solid.R.transpose() * (c - pose_solid.t);
+  if (solid.hull) {
+    int face = 0;
+    const double h = hullPlaneDistance(*solid.hull, local, face);
+    if (h <= 0.0) {
+      gradient = pose_solid.R * solid.hull->planes[static_cast<std::size_t>(face)].head<3>();
+      surface = c - h * gradient;
+      return h;
+    }
+  }
+  const fcl::Transform3d tf_solid = transform(pose_solid), tf_centre = transform(Pose{Eigen::Matrix3d::Identity(), c});
+  double apart = 0.0;
+  if (reference || solid.hull)
+    apart = fcl::distance(solid.geometry.get(), tf_solid, sphere.centre.get(), tf_centre, s.request, s.result);
+  else
+    apart = meshPrimitiveDistance(static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(*solid.geometry), tf_solid,
+                                  *sphere.centre, sphere.centre_bv, tf_centre, s.request, s.result);
+  apart = std::max(apart, 0.0);
+  surface = worldReading(s.result.nearest_points[0], pose_solid, c, apart);
+  const bool inside = solid.mesh && insideClosedMesh(*solid.mesh, solid.low, solid.high, local);
+  const Eigen::Vector3d away = c - surface;
+  if (away.norm() > 1e-12) gradient = (inside ? -1.0 : 1.0) * away.normalized();
+  return inside ? -apart : apart;
+}
+
+/// A sphere against a hull or a mesh (solid_is_a: the solid is a): the centre's signed distance minus the radius,
+/// exact for a hull and for a closed mesh inside and out, and for an open mesh wherever the centre is off it. FCL
+/// 0.7's sphere–triangle routine is not used: it leaves the distance and the points unset where the sphere cuts a
+/// triangle (sphere_triangle-inl.h), and its traversal reads them.
+void sphereSolidDistance(const FclObject& solid, const Pose& pose_solid, const FclObject& sphere, const Pose& pose_sphere,
+                         bool solid_is_a, FclScratch::Impl& s, bool reference, PairGeometry& out) {
+  const Eigen::Vector3d c = pose_sphere.t;
+  Eigen::Vector3d surface = c, gradient = solid_is_a ? Eigen::Vector3d(-out.normal) : out.normal;
+  const double signed_centre =
+      centreSignedDistance(solid.impl(), pose_solid, sphere.impl(), c, s, reference, surface, gradient);
+  const Eigen::Vector3d on_sphere = c - sphere.impl().radius * gradient;
+  out.distance = signed_centre - sphere.impl().radius;
+  out.normal = solid_is_a ? Eigen::Vector3d(-gradient) : gradient;
+  out.witness_a = out.c_a = solid_is_a ? surface : on_sphere;
+  out.witness_b = out.c_b = solid_is_a ? on_sphere : surface;
+}
+
+/// A point inside a closed mesh that a primitive (or hull) whose inner point is `probe` (world) does not cut: the
+/// primitive is wholly inside. False for an open mesh or without one.
+bool whollyInside(const FclObject::Impl& mesh, const Pose& pose_mesh, const Eigen::Vector3d& probe) {
+  return mesh.mesh && insideClosedMesh(*mesh.mesh, mesh.low, mesh.high, pose_mesh.R.transpose() * (probe - pose_mesh.t));
+}
+
 bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pose& pose_b, FclScratch& scratch,
            PairGeometry& out, bool reference) {
   auto& s = scratch.impl();
   s.result.clear();
+  out.H.setZero();
+  out.free_count = 0;
+  out.exact = false;
+  const auto solid = [](const FclObject& o) { return o.impl().is_mesh || o.impl().hull != nullptr; };
+  if (a.impl().kind == Shape::Kind::Sphere && !a.impl().hull && solid(b)) {
+    sphereSolidDistance(b, pose_b, a, pose_a, false, s, reference, out);
+    return true;
+  }
+  if (b.impl().kind == Shape::Kind::Sphere && !b.impl().hull && solid(a)) {
+    sphereSolidDistance(a, pose_a, b, pose_b, true, s, reference, out);
+    return true;
+  }
   const bool mesh = a.impl().is_mesh || b.impl().is_mesh;
   // With a mesh FCL puts the mesh first whatever the argument order and returns points in each object's own
   // frame; put b first when b is the mesh, so that nearest_points[k] always belongs to the k-th argument.
   const bool swap = b.impl().is_mesh && !a.impl().is_mesh;
   const Pose& pose_first = swap ? pose_b : pose_a;
   const Pose& pose_second = swap ? pose_a : pose_b;
-  double centre_radius = 0.0;  // > 0: a sphere measured by its centre
-  const double points_apart = fclSeparation(swap ? b : a, transform(pose_first), swap ? a : b, transform(pose_second),
-                                            s, reference, centre_radius);  // how far apart FCL's two points are
-  const double d = points_apart - centre_radius;
-  out.H.setZero();
-  out.free_count = 0;
-  out.exact = false;
+  const FclObject& first = swap ? b : a;
+  const FclObject& second = swap ? a : b;
+  const double d = fclSeparation(first, transform(pose_first), second, transform(pose_second), s, reference);
   if (mesh && d <= 0.0) {
     out.distance = 0.0;
     out.c_a = out.witness_a = pose_a.t;
@@ -338,20 +429,24 @@ bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pos
   }
   Eigen::Vector3d p_first = s.result.nearest_points[0], p_second = s.result.nearest_points[1];
   if (mesh) {
-    // FCL 0.7 is not consistent here: sphere-mesh (its sphere-triangle routine) returns each point in its
-    // object's frame, box-, capsule- and cylinder-mesh (GJK per triangle) return world points. Take the
-    // reading whose points are d apart.
+    // FCL 0.7 is not consistent here: box-, capsule- and cylinder-mesh (GJK per triangle) return world points,
+    // other pairs each point in its object's frame. Take the reading whose points are d apart.
     const Eigen::Vector3d l_first = pose_first.transformPoint(p_first), l_second = pose_second.transformPoint(p_second);
-    if (std::abs((l_first - l_second).norm() - points_apart) < std::abs((p_first - p_second).norm() - points_apart))
+    if (std::abs((l_first - l_second).norm() - d) < std::abs((p_first - p_second).norm() - d))
       p_first = l_first, p_second = l_second;
-    // A sphere measured by its centre: its own witness is the radius further towards the mesh.
-    if (centre_radius > 0.0) p_second += (p_first - p_second) * (centre_radius / points_apart);
   }
   out.witness_a = swap ? p_second : p_first;
   out.witness_b = swap ? p_first : p_second;
   out.distance = d;
   const Eigen::Vector3d delta = out.witness_a - out.witness_b;
   if (delta.norm() > 1e-9) out.normal = delta.normalized();
+  // A primitive wholly inside a closed mesh cuts no triangle: FCL's distance is its gap to the surface. Read it as
+  // an overlap of that depth, pushed towards the nearest surface point.
+  if (mesh && !second.impl().is_mesh &&
+      whollyInside(first.impl(), pose_first, pose_second.transformPoint(second.impl().probe))) {
+    out.distance = -d;
+    out.normal = -out.normal;
+  }
   out.c_a = out.witness_a;
   out.c_b = out.witness_b;
   return true;

@@ -11,6 +11,8 @@
 #include <rmpkit/lie.hpp>
 #include <rmpkit/world.hpp>
 
+#include "solid_mesh.hpp"
+
 namespace rmpkit::collision {
 
 /// A convex shape (or a mesh) placed in its owner's frame (a link, or an obstacle's frame).
@@ -21,7 +23,9 @@ struct Shape {
   double radius = 0.0;                                    ///< sphere, capsule, cylinder (m)
   double half_length = 0.0;                               ///< capsule segment and cylinder: half length along z (m)
   Eigen::Vector3d half_size = Eigen::Vector3d::Zero();    ///< box: half side lengths (m)
-  std::shared_ptr<const TriangleMesh> mesh;               ///< mesh, in the shape frame
+  std::shared_ptr<const TriangleMesh> mesh;               ///< mesh, in the shape frame (a hull's triangles if hull)
+  std::shared_ptr<const ConvexHull> hull;                 ///< mesh taken as its convex hull (FCL Convex), else null
+  bool closed = false;                                    ///< mesh (not hull): closed (isClosedMesh), so it has an inside
   Eigen::Vector3d bound_center = Eigen::Vector3d::Zero(); ///< bounding sphere centre, in the owner's frame (m)
   double bound_radius = 0.0;                              ///< bounding sphere radius (m); infinite for a plane
 

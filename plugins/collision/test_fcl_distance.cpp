@@ -88,8 +88,9 @@ struct Tally {
   int separated = 0, overlapping = 0, skipped = 0, bit_identical = 0, by_centre = 0;
 };
 
-/// A sphere that cuts a mesh's surface (its centre, a 1 µm probe, within the 0.05 m radius): not comparable with FCL
-/// there, and fclDistance must report the overlap. True if the pose was such a one (checked and tallied as skipped).
+/// A sphere that cuts a mesh's surface or lies in it (its centre, a 1 µm probe, within the 0.05 m radius): not
+/// comparable with FCL's sphere there, and fclDistance must report the overlap, the centre's signed distance minus
+/// the radius. True if the pose was such a one (checked and tallied as skipped).
 bool sphereCutsMesh(const Side& a, const Pose& pa, const Side& b, const Pose& pb, int trial, FclScratch& scratch,
                     FclScratch& reference_scratch, Tally& tally) {
   const bool mesh = a.shape.kind == Shape::Kind::Mesh || b.shape.kind == Shape::Kind::Mesh;
@@ -110,8 +111,9 @@ bool sphereCutsMesh(const Side& a, const Pose& pa, const Side& b, const Pose& pb
   const bool ok = fclDistance(a.fcl, pa, b.fcl, pb, scratch, g);
   INFO(a.name << " vs " << b.name << " trial " << trial << ": centre " << centre.distance + point.radius
               << " m from the mesh");
-  CHECK_FALSE(ok);
-  CHECK(g.distance == 0.0);
+  CHECK(ok);
+  CHECK(g.distance == Approx(centre.distance + point.radius - 0.05).margin(1e-12));
+  CHECK(g.distance < 0.0);
   ++tally.skipped;
   return true;
 }
@@ -220,7 +222,7 @@ TEST_CASE("overlapping FCL pairs read as overlaps, with the world-frame normal, 
   }
 }
 
-TEST_CASE("a sphere against a mesh: the centre's distance minus the radius, and an overlap where it cuts the surface", "[collision]") {
+TEST_CASE("a sphere against a mesh: the centre's distance minus the radius, cutting the surface too", "[collision]") {
   // The 0.1 m cube mesh (faces at ±0.05 m) and a sphere of radius 0.05 m off its +x face, in the mesh's frame, then
   // the scene turned and moved. FCL 0.7's sphere-triangle routine leaves the distance unset where the sphere cuts a
   // triangle; the random poses of the comparison test above catch that.
@@ -252,15 +254,15 @@ TEST_CASE("a sphere against a mesh: the centre's distance minus the radius, and 
       CHECK((swapped.witness_a - g.witness_b).norm() < 1e-12);
       CHECK((swapped.normal - R * Eigen::Vector3d::UnitX()).norm() < 1e-12);
     }
-    SECTION("cutting the face (centre 0.03 m outside): an overlap, distance 0, no witness points") {
+    SECTION("cutting the face (centre 0.03 m outside): an overlap of 0.02 m, n out of the face") {
       for (const bool sphere_first : {false, true}) {
         PairGeometry g;
         g.normal = Eigen::Vector3d::UnitY();
         const bool usable = sphere_first ? fclDistance(fcl_sphere, at(0.08), fcl_cube, cube_pose, scratch, g)
                                          : fclDistance(fcl_cube, cube_pose, fcl_sphere, at(0.08), scratch, g);
-        CHECK_FALSE(usable);
-        CHECK(g.distance == 0.0);
-        CHECK(g.normal == Eigen::Vector3d::UnitY());  // the fallback normal is kept
+        CHECK(usable);
+        CHECK(g.distance == Approx(-0.02).margin(1e-12));
+        CHECK((g.normal - (sphere_first ? 1.0 : -1.0) * (R * Eigen::Vector3d::UnitX())).norm() < 1e-12);
       }
     }
   }
@@ -295,8 +297,9 @@ TEST_CASE("FCL queries allocate nothing: every pair kind, separated and overlapp
         overlaps += overlap && g.witness_a == g.witness_b;  // the collision query's one contact point
         INFO(name_a << " vs " << name_b << (overlap ? ", overlapping" : ", separated") << " (d = " << g.distance
                     << "): " << allocations << " allocations in 100 queries");
-        // (A sphere cutting a mesh's surface reads an uninitialised distance in FCL 0.7: not checked.)
-        if (!(overlap && sphere_mesh)) CHECK((overlap ? g.distance <= 0.0 || g.witness_a == g.witness_b : g.distance > 0.04));
+        // A sphere against a mesh goes by its centre: its overlap is a negative distance with two witnesses.
+        CHECK((overlap ? g.distance <= 0.0 || g.witness_a == g.witness_b : g.distance > 0.04));
+        if (overlap && sphere_mesh) CHECK(g.distance < 0.0);
         CHECK(allocations == 0);
       }
     }

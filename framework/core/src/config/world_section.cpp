@@ -31,6 +31,9 @@ ParamSchema obstacleSchema(const std::string& type) {
       .defaultsTo(std::vector<double>{0, 0, 0});
   s.vector("rpy", 3, "roll, pitch, yaw of the obstacle frame", "rad").defaultsTo(std::vector<double>{0, 0, 0});
   addShapeKeys(s, type);
+  if (type == "mesh")
+    s.boolean("hull", "collide with the mesh's convex hull (faster, a signed distance inside) instead of its triangles")
+        .defaultsTo(false);
   return s;
 }
 
