@@ -593,3 +593,114 @@ TEST_CASE("a diagonal-metric leaf is pulled back as its full metric is, and its 
     CHECK(faulty_data.faultsThisStep() == std::vector<NodeId>{bad});
   }
 }
+
+namespace {
+/// x = A y with A 5 x 3 (15 entries in J: the finiteness check's groups of four and its tail), J̇ẏ = (1, ..., 5);
+/// one chosen entry of one output buffer (0 x, 1 ẋ, 2 J, 3 J̇ẏ) set to NaN or Inf, or none (buffer -1).
+class PoisonedLinearMap : public TaskMap {
+ public:
+  PoisonedLinearMap(int buffer, Eigen::Index entry, double poison) : buffer_(buffer), entry_(entry), poison_(poison) {
+    A_ = Eigen::MatrixXd(5, 3);
+    A_ << 1, 0, 2, 0, 1, 0, 3, 1, 0, 0, 2, 1, 1, 1, 1;
+  }
+  int dim() const override { return 5; }
+  std::string checkParent(const ParentSpace&) const override { return {}; }
+  bool evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspace*) const override {
+    out.x.noalias() = A_ * in.y;
+    out.xd.noalias() = A_ * in.yd;
+    out.J = A_;
+    if (in.curvature) out.Jdot_yd = Eigen::VectorXd::LinSpaced(5, 1.0, 5.0);
+    double* buffers[] = {out.x.data(), out.xd.data(), out.J.data(), out.Jdot_yd.data()};
+    if (buffer_ >= 0) buffers[buffer_][entry_] = poison_;
+    return true;
+  }
+
+ private:
+  int buffer_;
+  Eigen::Index entry_;
+  double poison_;
+  Eigen::MatrixXd A_;
+};
+}  // namespace
+
+TEST_CASE("a map's NaN or Inf in any entry of x, xd, J or its curvature term is caught, the last only when read",
+          "[tree][faults]") {
+  const Eigen::Vector3d y(0.3, -0.2, 0.5), yd(0.1, 0.4, -0.3);
+  const Eigen::Index sizes[] = {5, 5, 15, 5};
+  for (bool curvature : {false, true}) {
+    TreeOptions options;
+    options.curvature_terms = curvature;
+    RmpTree clean(3, options);
+    clean.addLeaf(clean.root(), "keep", std::make_shared<WavyLeaf>(3, 21));
+    TreeData clean_data = clean.createData();
+    const Eigen::VectorXd expected = clean.step(clean_data, y, yd, 0.0);
+    for (int buffer = 0; buffer < 4; ++buffer)
+      for (Eigen::Index entry = 0; entry < sizes[buffer]; ++entry)
+        for (double poison : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                              -std::numeric_limits<double>::infinity()}) {
+          RmpTree faulty(3, options);
+          faulty.addLeaf(faulty.root(), "keep", std::make_shared<WavyLeaf>(3, 21));
+          const NodeId map =
+              faulty.addTaskMap(faulty.root(), "poisoned", std::make_shared<PoisonedLinearMap>(buffer, entry, poison));
+          faulty.addLeaf(map, "push", std::make_shared<WavyLeaf>(5, 22));
+          TreeData data = faulty.createData();
+          const Eigen::VectorXd qdd = faulty.step(data, y, yd, 0.0);
+          INFO("curvature " << curvature << ", buffer " << buffer << ", entry " << entry << ", value " << poison);
+          if (buffer == 3 && !curvature) {  // J̇ẏ is not read: not a fault
+            CHECK(data.status(map) == NodeStatus::Active);
+            CHECK(data.faultsThisStep().empty());
+          } else {
+            CHECK(data.status(map) == NodeStatus::NonFinite);
+            CHECK(data.faultsThisStep() == std::vector<NodeId>{map});
+            CHECK(data.faultCount(map) == 1);
+            CHECK(qdd == expected);
+          }
+        }
+  }
+}
+
+namespace {
+/// A map that passes every call to another one, telling it that J̇ẏ is read (what the maps saw before they could
+/// skip it).
+class CurvatureAlwaysMap : public TaskMap {
+ public:
+  explicit CurvatureAlwaysMap(std::shared_ptr<const TaskMap> map) : map_(std::move(map)) {}
+  int dim() const override { return map_->dim(); }
+  std::string checkParent(const ParentSpace& parent) const override { return map_->checkParent(parent); }
+  bool evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspace* workspace) const override {
+    const TaskMapInput always{in.y, in.yd, in.kinematics, in.t, true};
+    return map_->evaluate(always, out, workspace);
+  }
+
+ private:
+  std::shared_ptr<const TaskMap> map_;
+};
+}  // namespace
+
+TEST_CASE("with the curvature terms off the maps skip J̇ẏ and the acceleration does not change", "[tree]") {
+  namespace po = point_obstacles;
+  const po::Problem problem = po::makeProblem(5);
+  auto distance = std::make_shared<DistanceToPointMap>(Eigen::Vector3d(0.4, -0.1, 0.2));
+  for (bool curvature : {false, true}) {
+    TreeOptions options;
+    options.curvature_terms = curvature;
+    RmpTree skipping(3, options), computing(3, options);
+    NodeId map = 0;
+    for (RmpTree* tree : {&skipping, &computing}) {
+      map = tree->addTaskMap(tree->root(), "distance",
+                             tree == &skipping ? std::shared_ptr<const TaskMap>(distance)
+                                               : std::make_shared<CurvatureAlwaysMap>(distance));
+      tree->addLeaf(map, "push", std::make_shared<WavyLeaf>(1, 23));
+      tree->addLeaf(tree->root(), "keep", std::make_shared<WavyLeaf>(3, 24));
+    }
+    TreeData skipping_data = skipping.createData(), computing_data = computing.createData();
+    const Eigen::VectorXd qdd = skipping.step(skipping_data, problem.x, problem.xd, 0.0);
+    CHECK(qdd == computing.step(computing_data, problem.x, problem.xd, 0.0));  // bit for bit
+    // J̇ẏ of a distance: (|ẏ|² − ḋ²)/d, positive for a velocity not along the radius.
+    const double d = computing_data.x(map)[0], speed = computing_data.xd(map)[0];
+    const double jdot_yd = (problem.xd.squaredNorm() - speed * speed) / d;
+    REQUIRE(jdot_yd > 1e-3);
+    CHECK(computing_data.JdotYd(map)[0] == Approx(jdot_yd).epsilon(1e-13));
+    CHECK(skipping_data.JdotYd(map)[0] == (curvature ? computing_data.JdotYd(map)[0] : 0.0));
+  }
+}

@@ -132,16 +132,17 @@ double slidingTerm(const PairGeometry& g, const Eigen::Vector3d& w, const Eigen:
   return G(0, 0) > 1e-12 ? gst[0] * gst[0] / G(0, 0) : 0.0;
 }
 
-/// Row `row` from pair p: x = d, J = nᵀ(J(c_a) − J(c_b)), ẋ = nᵀ w with w = v(c_a) − v(c_b), and J̇ẏ =
-/// nᵀ(a(c_a) − a(c_b)), plus wᵀ H w − g_σᵀ G_σσ⁻¹ g_σ where the pair's second-order terms are exact.
-void writeRow(const Scene& scene, const Kinematics& kin, int p, Eigen::Index row, CollisionWorkspace& ws,
-              TaskMapOutput& out) {
+/// Row `row` from pair p: x = d, J = nᵀ(J(c_a) − J(c_b)), ẋ = nᵀ w with w = v(c_a) − v(c_b), and (if curvature)
+/// J̇ẏ = nᵀ(a(c_a) − a(c_b)), plus wᵀ H w − g_σᵀ G_σσ⁻¹ g_σ where the pair's second-order terms are exact.
+void writeRow(const Scene& scene, const Kinematics& kin, int p, Eigen::Index row, bool curvature,
+              CollisionWorkspace& ws, TaskMapOutput& out) {
   const Pair& pair = scene.pairs[p];
   const PairGeometry& g = ws.geometry[p];
   const int link_a = scene.bodies[pair.a].link;
   const Eigen::Vector3d offset_a = kin.linkPose(link_a).R.transpose() * (g.c_a - kin.linkPose(link_a).t);
   kin.pointJacobian(link_a, offset_a, ws.Ja);
-  const Eigen::Vector3d v_a = kin.pointVelocity(link_a, offset_a), acc_a = kin.pointJdotV(link_a, offset_a);
+  const Eigen::Vector3d v_a = kin.pointVelocity(link_a, offset_a);
+  const Eigen::Vector3d acc_a = curvature ? kin.pointJdotV(link_a, offset_a) : Eigen::Vector3d::Zero();
   const Eigen::Vector3d omega_a = kin.angularVelocity(link_a);
   Eigen::Vector3d v_b, acc_b, omega_b = Eigen::Vector3d::Zero();
   if (pair.self) {
@@ -149,7 +150,7 @@ void writeRow(const Scene& scene, const Kinematics& kin, int p, Eigen::Index row
     const Eigen::Vector3d offset_b = kin.linkPose(link_b).R.transpose() * (g.c_b - kin.linkPose(link_b).t);
     kin.pointJacobian(link_b, offset_b, ws.Jb);
     v_b = kin.pointVelocity(link_b, offset_b);
-    acc_b = kin.pointJdotV(link_b, offset_b);
+    if (curvature) acc_b = kin.pointJdotV(link_b, offset_b);
     omega_b = kin.angularVelocity(link_b);
     out.J.row(row).noalias() = g.normal.transpose() * (ws.Ja - ws.Jb);
   } else {
@@ -160,13 +161,14 @@ void writeRow(const Scene& scene, const Kinematics& kin, int p, Eigen::Index row
   const Eigen::Vector3d w = v_a - v_b;
   out.x[row] = g.distance;
   out.xd[row] = g.normal.dot(w);
-  double curvature = g.normal.dot(acc_a - acc_b);
+  if (!curvature) return;
+  double jdot_yd = g.normal.dot(acc_a - acc_b);
   if (g.exact) {
-    curvature += w.dot(g.H * w);
+    jdot_yd += w.dot(g.H * w);
     // Closest-point parameters inside their segments move with the bodies: d̈ = g_tt − g_σtᵀ G_σσ⁻¹ g_σt.
-    if (g.free_count > 0) curvature -= slidingTerm(g, w, omega_a, omega_b);
+    if (g.free_count > 0) jdot_yd -= slidingTerm(g, w, omega_a, omega_b);
   }
-  out.Jdot_yd[row] = curvature;
+  out.Jdot_yd[row] = jdot_yd;
 }
 
 }  // namespace
@@ -203,9 +205,9 @@ bool CollisionMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspac
   out.J.setZero();
   out.x.setConstant(settings_.influence_radius);
   out.xd.setZero();
-  out.Jdot_yd.setZero();
+  if (in.curvature) out.Jdot_yd.setZero();
   for (std::size_t row = 0; row < ws.candidates.size(); ++row)
-    writeRow(scene, kin, ws.candidates[row], static_cast<Eigen::Index>(row), ws, out);
+    writeRow(scene, kin, ws.candidates[row], static_cast<Eigen::Index>(row), in.curvature, ws, out);
   return true;
 }
 

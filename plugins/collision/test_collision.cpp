@@ -304,6 +304,42 @@ TEST_CASE("map/collision with culling off gives the same rows and checks every p
   CHECK((x2 == x && J2 == J));
 }
 
+TEST_CASE("map/collision told that J̇ẏ is not read gives the same x, xd and J and leaves J̇ẏ alone", "[collision]") {
+  const auto robot = test::loadRobot("panda/panda.urdf");
+  World world;  // self pairs (the default) and obstacles of every primitive kind near the arm, moving
+  for (int k = 0; k < 4; ++k) {
+    const char* type = k == 0 ? "sphere" : k == 1 ? "box" : k == 2 ? "capsule" : "cylinder";
+    world.obstacles.push_back(obstacle(type, Eigen::Vector3d(0.35 + 0.1 * k, -0.3 + 0.15 * k, 0.3 + 0.05 * k),
+                                       Eigen::Vector3d(0.2 * k, 0.1, 0)));
+    world.obstacles.back().name += std::to_string(k);
+    world.obstacles.back().motion.type = ObstacleMotion::Type::Linear;
+    world.obstacles.back().motion.amplitude = Eigen::Vector3d(0.05, 0.02, 0.0);
+    world.obstacles.back().motion.period = 2.0;
+  }
+  const auto map = makeMap(robot, world, "{influence_radius: 0.3}");
+  auto with_ws = map->createWorkspace(test::robotRoot(*robot));
+  auto without_ws = map->createWorkspace(test::robotRoot(*robot));
+  Kinematics kin(*robot);
+  const int m = map->dim();
+  Eigen::VectorXd x(m), xd(m), jd(m), x2(m), xd2(m), jd2(m);
+  Eigen::MatrixXd J(m, 7), J2(m, 7);
+  std::mt19937 rng(5);
+  int rows_seen = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const Eigen::VectorXd q = test::randomConfiguration(*robot, rng), v = test::randomVelocity(*robot, rng);
+    kin.update(q, v);
+    const TaskMapInput with{q, v, &kin, 0.1 * trial, true}, without{q, v, &kin, 0.1 * trial, false};
+    TaskMapOutput out{x, xd, J, jd}, out2{x2, xd2, J2, jd2};
+    jd2.setConstant(7.0);
+    REQUIRE(map->evaluate(with, out, with_ws.get()));
+    REQUIRE(map->evaluate(without, out2, without_ws.get()));
+    CHECK((x2 == x && xd2 == xd && J2 == J));  // bit for bit
+    CHECK((jd2.array() == 7.0).all());
+    for (int r = 0; r < m; ++r) rows_seen += J.row(r).squaredNorm() > 0.0 && jd[r] != 0.0 ? 1 : 0;
+  }
+  CHECK(rows_seen > 30);  // rows with a curvature term were there to skip
+}
+
 TEST_CASE("mesh files: malformed ones are reported by line", "[collision]") {
   const std::string dir = tempDir();
   auto write = [&](const std::string& name, const std::string& text) {

@@ -98,8 +98,20 @@ Eigen::Vector3d Kinematics::pointPosition(int link, const Eigen::Vector3d& offse
   return pose_[link].transformPoint(offset);
 }
 
+namespace {
+/// Sets a 3 x n block to zero column by column (Eigen's setZero() on a strided dynamic Ref is an out-of-line loop
+/// that costs as much as the Jacobian's columns themselves on a 7-DoF arm).
+void zeroThreeRows(Eigen::Ref<Eigen::MatrixXd>& J) {
+  double* column = J.data();
+  for (Eigen::Index c = 0; c < J.cols(); ++c, column += J.outerStride()) column[0] = column[1] = column[2] = 0.0;
+}
+}  // namespace
+
 void Kinematics::pointJacobian(int link, const Eigen::Vector3d& offset, Eigen::Ref<Eigen::MatrixXd> J) const {
-  J.setZero();
+  if (J.rows() == 3)
+    zeroThreeRows(J);
+  else
+    J.setZero();
   const Eigen::Vector3d p = pointPosition(link, offset);
   const auto& joints = model_->joints();
   for (int j : model_->links()[link].support_joints) {

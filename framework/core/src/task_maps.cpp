@@ -87,7 +87,7 @@ bool distanceToPoint(const Eigen::VectorXd& center, const TaskMapInput& in, Task
   out.x[0] = distance;
   out.J.row(0) = row.transpose();
   out.xd[0] = radial_speed;
-  out.Jdot_yd[0] = (yd.squaredNorm() - radial_speed * radial_speed) * inverse;
+  if (in.curvature) out.Jdot_yd[0] = (yd.squaredNorm() - radial_speed * radial_speed) * inverse;
   return true;
 }
 }  // namespace
@@ -101,7 +101,7 @@ bool DistanceToPointMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Wo
   out.J.row(0) = (in.y - center_).transpose() * inverse;
   const double radial_speed = out.J.row(0).dot(in.yd);
   out.xd[0] = radial_speed;
-  out.Jdot_yd[0] = (in.yd.squaredNorm() - radial_speed * radial_speed) * inverse;
+  if (in.curvature) out.Jdot_yd[0] = (in.yd.squaredNorm() - radial_speed * radial_speed) * inverse;
   return true;
 }
 

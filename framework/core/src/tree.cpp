@@ -213,7 +213,19 @@ namespace {
 /// Eigenvalues of the root metric below this fraction of the largest are dropped by the pseudo-inverse.
 constexpr double kPseudoInverseTolerance = 1e-9;
 
-bool finite(const Eigen::Ref<const Eigen::MatrixXd>& m) { return m.allFinite(); }
+/// Whether every entry of a node buffer is finite, in one pass without temporaries: Σ_k 0·v_k is 0 while every v_k
+/// is finite and NaN as soon as one is NaN or ±Inf (what Eigen's allFinite() tests, without its per-call set-up);
+/// four partial sums, so that long buffers (collision rows) are not one chain of dependent additions.
+template <typename Buffer>
+bool finite(const Buffer& buffer) {
+  const double* v = buffer.data();
+  const Eigen::Index n = buffer.size();
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  Eigen::Index k = 0;
+  for (; k + 4 <= n; k += 4) s0 += 0.0 * v[k], s1 += 0.0 * v[k + 1], s2 += 0.0 * v[k + 2], s3 += 0.0 * v[k + 3];
+  for (; k < n; ++k) s0 += 0.0 * v[k];
+  return (s0 + s1) + (s2 + s3) == 0.0;
+}
 
 /// A plugin's evaluate() at the plugin boundary: Active, Failed (it returned false) or Threw (whatever it threw).
 template <typename Evaluate>
@@ -239,6 +251,7 @@ void RmpTree::pushforward(TreeData& data, const Eigen::Ref<const Eigen::VectorXd
   data.status_[0] = NodeStatus::Active;
   if (data.kinematics_) data.kinematics_->update(q, v);
   const Kinematics* kinematics = data.kinematics_.get();
+  const bool curvature = options_.curvature_terms;
   for (std::size_t i = 1; i < nodes_.size(); ++i) {
     const TreeNode& node = nodes_[i];
     const NodeStatus parent_status = data.status_[node.parent];
@@ -252,11 +265,13 @@ void RmpTree::pushforward(TreeData& data, const Eigen::Ref<const Eigen::VectorXd
     }
     data.status_[i] = NodeStatus::Active;
     if (node.kind != TreeNode::Kind::TaskMap) continue;
-    TaskMapInput in{data.x_[node.parent], data.xd_[node.parent], kinematics, t};
+    TaskMapInput in{data.x_[node.parent], data.xd_[node.parent], kinematics, t, curvature};
     TaskMapOutput out{data.x_[i], data.xd_[i], data.J_[i], data.Jdot_yd_[i]};
     data.status_[i] = guarded([&] { return node.map->evaluate(in, out, data.workspace_[i].get()); });
+    // J̇ẏ is read (and checked) only with the curvature terms on; off, a map may leave it unwritten (zero).
     if (data.status_[i] == NodeStatus::Active &&
-        !(finite(data.x_[i]) && finite(data.xd_[i]) && finite(data.J_[i]) && finite(data.Jdot_yd_[i])))
+        !(finite(data.x_[i]) && finite(data.xd_[i]) && finite(data.J_[i]) &&
+          (!curvature || finite(data.Jdot_yd_[i]))))
       data.status_[i] = NodeStatus::NonFinite;
     if (data.status_[i] != NodeStatus::Active) data.recordFault(static_cast<NodeId>(i));
   }

@@ -58,6 +58,7 @@ struct TaskMapInput {
   const Eigen::VectorXd& yd;           ///< parent velocity ẏ (the velocity v at the root)
   const Kinematics* kinematics;        ///< this step's robot kinematics, null for a tree without a robot
   double t = 0.0;                      ///< time since the start (s), for maps that move with time (moving obstacles)
+  bool curvature = true;               ///< whether J̇ẏ is read this step; if false a map may leave Jdot_yd unwritten
 };
 
 /// What a task map writes in one step; every buffer is pre-sized by the tree.
@@ -65,7 +66,7 @@ struct TaskMapOutput {
   Eigen::Ref<Eigen::VectorXd> x;        ///< ψ(y)
   Eigen::Ref<Eigen::VectorXd> xd;       ///< ẋ = J ẏ
   Eigen::Ref<Eigen::MatrixXd> J;        ///< ∂ψ/∂y, child dim x parent velocity dim
-  Eigen::Ref<Eigen::VectorXd> Jdot_yd;  ///< curvature term J̇ ẏ
+  Eigen::Ref<Eigen::VectorXd> Jdot_yd;  ///< curvature term J̇ ẏ (may be skipped when TaskMapInput::curvature is false)
 };
 
 /// A task map ψ: Y -> X on an edge of the tree. Configured once, then const; evaluate() must not allocate or throw.
@@ -78,7 +79,8 @@ class TaskMap : public Plugin {
   virtual std::string checkParent(const ParentSpace& parent) const = 0;
   /// Scratch memory for one node; null if none is needed.
   virtual std::unique_ptr<Workspace> createWorkspace(const ParentSpace& /*parent*/) const { return nullptr; }
-  /// Computes x, ẋ, J and J̇ẏ; returns false if it cannot (the subtree is then left out of this step).
+  /// Computes x, ẋ, J and J̇ẏ (J̇ẏ only if in.curvature); returns false if it cannot (the subtree is then left out
+  /// of this step).
   virtual bool evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspace* workspace) const = 0;
 };
 

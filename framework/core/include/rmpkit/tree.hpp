@@ -31,7 +31,7 @@ enum class ConditionEstimate {
 
 /// Per-tree switches and resolve settings.
 struct TreeOptions {
-  bool curvature_terms = true;      ///< include −M J̇ẏ in pullback (off only for comparison)
+  bool curvature_terms = true;      ///< include −M J̇ẏ in pullback (off only for comparison; maps then skip J̇ẏ)
   double regularization = 1e-6;     ///< λ in (M + λI) q̈ = f, in the root metric's units
   double max_condition = 1e12;      ///< above this estimate, resolve falls back to the pseudo-inverse
   ConditionEstimate condition_estimate = ConditionEstimate::CholeskyDiagonal;
@@ -116,7 +116,8 @@ class TreeData {
   const Eigen::VectorXd& xd(NodeId id) const { return xd_[id]; }
   /// Jacobian of the map into a task-map node (child dim x parent dim; empty for leaves and the root).
   const Eigen::MatrixXd& J(NodeId id) const { return J_[id]; }
-  /// Curvature term J̇ẏ of the map into a task-map node (empty for leaves and the root).
+  /// Curvature term J̇ẏ of the map into a task-map node (empty for leaves and the root). With the tree's curvature
+  /// terms off a map may skip it (TaskMapInput::curvature): it then stays zero.
   const Eigen::VectorXd& JdotYd(NodeId id) const { return Jdot_yd_[id]; }
   /// The node's RMP in natural form after the last pullback (unweighted: α is applied by its parent).
   const Eigen::VectorXd& f(NodeId id) const { return f_[id]; }
