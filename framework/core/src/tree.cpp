@@ -53,14 +53,6 @@ ParentSpace RmpTree::parentSpace(NodeId id) const {
   return ParentSpace{node.position_dim, node.dim, id == 0, robot_.get()};
 }
 
-namespace {
-/// Whether Eigen's fixed-size products serve a map of `rows` x `cols` (the common small spaces: 3-D points and 6-D
-/// poses below a 3-D point, a 6-DoF floating base or a 7-DoF arm). Keep in step with pullFixedSize().
-bool fixedSizeKernel(int rows, int cols) {
-  return (rows == 3 || rows == 6) && (cols == 3 || cols == 6 || cols == 7);
-}
-}  // namespace
-
 NodeId RmpTree::addNode(NodeId parent, const std::string& name, TreeNode node, const char* what) {
   if (parent < 0 || parent >= static_cast<NodeId>(nodes_.size()))
     throw TreeError("error: cannot add " + std::string(what) + " '" + name + "': parent id " +
@@ -82,10 +74,7 @@ NodeId RmpTree::addNode(NodeId parent, const std::string& name, TreeNode node, c
   node.path = path;
   node.parent = parent;
   const NodeId id = static_cast<NodeId>(nodes_.size());
-  const int parent_dim = parent_node.dim;
-  const PullKernel kernel = node.dim == 1                          ? PullKernel::Row
-                            : fixedSizeKernel(node.dim, parent_dim) ? PullKernel::Fixed
-                                                                    : PullKernel::Dynamic;
+  const PullKernel kernel = node.dim == 1 ? PullKernel::Row : PullKernel::Dynamic;
   nodes_.push_back(std::move(node));
   pull_.push_back(kernel);
   nodes_[parent].children.push_back(id);
@@ -372,63 +361,11 @@ void pullRow(const PullTerms& t, bool curvature, double alpha) {
   }
 }
 
-/// An R x C map with Eigen's fixed-size products (the buffers are contiguous, column-major).
-template <int R, int C>
-void pullFixed(const PullTerms& t, bool curvature, double alpha) {
-  using Jacobian = Eigen::Matrix<double, R, C>;
-  const Eigen::Map<const Jacobian> J(t.J.data());
-  const Eigen::Map<const Eigen::Matrix<double, R, R>> M(t.M.data());
-  Eigen::Matrix<double, R, 1> f_child = Eigen::Map<const Eigen::Matrix<double, R, 1>>(t.f.data());
-  if (curvature) f_child.noalias() -= M * Eigen::Map<const Eigen::Matrix<double, R, 1>>(t.Jdot_yd.data());
-  Eigen::Map<Eigen::Matrix<double, C, 1>> f_parent(t.f_parent.data());
-  Eigen::Map<Eigen::Matrix<double, C, C>> M_parent(t.M_parent.data());
-  f_parent.noalias() += alpha * (J.transpose() * f_child);
-  const Jacobian MJ = M * J;
-  M_parent.noalias() += alpha * (J.transpose() * MJ);
-}
-
-/// The fixed-size kernel of an R x C map (the sizes of fixedSizeKernel()).
-void pullFixedSize(const PullTerms& t, bool curvature, double alpha) {
-  const Eigen::Index rows = t.J.rows(), cols = t.J.cols();
-  if (rows == 3 && cols == 3) return pullFixed<3, 3>(t, curvature, alpha);
-  if (rows == 3 && cols == 6) return pullFixed<3, 6>(t, curvature, alpha);
-  if (rows == 3 && cols == 7) return pullFixed<3, 7>(t, curvature, alpha);
-  if (rows == 6 && cols == 3) return pullFixed<6, 3>(t, curvature, alpha);
-  if (rows == 6 && cols == 6) return pullFixed<6, 6>(t, curvature, alpha);
-  pullFixed<6, 7>(t, curvature, alpha);
-}
-
-/// A map of any number of rows with a diagonal metric m (one policy per row: distances, collision rows) into a
-/// parent of dimension P: row by row, f_p += α Σ_r j_rᵀ(f_r − m_r J̇ẏ_r), M_p += α Σ_r j_rᵀ(m_r j_r), O(rows P²).
-/// Rows with m_r = 0 and f_r − m_r J̇ẏ_r = 0 (beyond every policy's reach) add exact zeros and are skipped.
-template <int P>
-void pullDiagonalOf(const PullTerms& t, bool curvature, double alpha) {
-  using Vector = Eigen::Matrix<double, P, 1>;
-  const Eigen::Index rows = t.J.rows();
-  Vector f_sum = Vector::Zero();
-  Eigen::Matrix<double, P, P> M_sum = Eigen::Matrix<double, P, P>::Zero();
-  for (Eigen::Index r = 0; r < rows; ++r) {
-    const double m = t.M(r, r);
-    const double f_child = curvature ? t.f[r] - m * t.Jdot_yd[r] : t.f[r];
-    if (m == 0.0 && f_child == 0.0) continue;
-    const Vector j = t.J.row(r).transpose();
-    const Vector mj = m * j;
-    f_sum += j * f_child;
-    M_sum.noalias() += j.lazyProduct(mj.transpose());  // entry (a, b): j_a (m j_b), unrolled in registers
-  }
-  Eigen::Map<Vector>(t.f_parent.data()) += alpha * f_sum;
-  Eigen::Map<Eigen::Matrix<double, P, P>>(t.M_parent.data()) += alpha * M_sum;
-}
-
-/// Any size with dynamic products; a diagonal metric (e.g. per-row collision avoidance) is applied as one, which
-/// gives the same sums as the full product (the off-diagonal terms are exact zeros) for a fraction of the work.
+/// Any size with dynamic products (Eigen's order of the sums: the results of the dense products, bit for bit); a
+/// diagonal metric (e.g. per-row collision avoidance) is applied as one: M J and M J̇ẏ are then exactly what the
+/// dense products give (each entry one product plus exact zeros) for a fraction of the work, and Jᵀ(M J) is the
+/// same dynamic product as before.
 void pullDynamic(const PullTerms& t, bool diagonal, bool curvature, double alpha) {
-  if (diagonal) {
-    const Eigen::Index cols = t.J.cols();
-    if (cols == 3) return pullDiagonalOf<3>(t, curvature, alpha);
-    if (cols == 6) return pullDiagonalOf<6>(t, curvature, alpha);
-    if (cols == 7) return pullDiagonalOf<7>(t, curvature, alpha);
-  }
   t.f_child = t.f;
   if (curvature) {
     if (diagonal)
@@ -451,7 +388,6 @@ void RmpTree::pullMap(TreeData& data, NodeId i, double alpha) const {
                         data.f_tmp_[i],   data.MJ_tmp_[i],  data.f_[p], data.M_[p]};
   switch (pull_[i]) {
     case PullKernel::Row: pullRow(terms, options_.curvature_terms, alpha); break;
-    case PullKernel::Fixed: pullFixedSize(terms, options_.curvature_terms, alpha); break;
     case PullKernel::Dynamic: pullDynamic(terms, data.diagonal_[i] != 0, options_.curvature_terms, alpha); break;
   }
 }
@@ -518,9 +454,12 @@ bool choleskyFixed(const Eigen::MatrixXd& M_root, const Eigen::VectorXd& f, cons
   const double condition = ratio * ratio;
   report.condition_number = condition;
   if (!(std::isfinite(condition) && condition > 0.0 && condition <= options.max_condition)) return false;
-  Eigen::Map<Eigen::Matrix<double, N, 1>> solution(qdd.data());
-  solution = Eigen::Map<const Eigen::Matrix<double, N, 1>>(f.data());
-  llt.solveInPlace(solution);
+  // The factor is the dynamic LLT's, bit for bit; the triangular solves are the dynamic ones (the fixed-size solves
+  // sum in another order), so that q̈ is what the dynamic path gives.
+  const Eigen::Map<const Eigen::MatrixXd> L(llt.matrixLLT().data(), N, N);
+  qdd = f;
+  L.triangularView<Eigen::Lower>().solveInPlace(qdd);
+  L.triangularView<Eigen::Lower>().adjoint().solveInPlace(qdd);
   return true;
 }
 

@@ -222,8 +222,7 @@ class RmpTree {
 
   /// How a task map's RMP is pulled back, chosen once when it is added from its and its parent's dimensions.
   enum class PullKernel : std::uint8_t {
-    Row,      ///< a 1-D map (a distance): J is one row, the metric a scalar; a rank-one update
-    Fixed,    ///< small fixed sizes (3 or 6 rows, 3, 6 or 7 columns): Eigen's fixed-size products
+    Row,      ///< a 1-D map (a distance): J is one row, the metric a scalar; a rank-one update (the same sums)
     Dynamic   ///< any other size: dynamic products, with a diagonal metric (a per-row policy) exploited
   };
 
