@@ -101,13 +101,14 @@ TEST_CASE("rmpkit live --input keyboard on a pseudo-terminal: keys steer, Ctrl-C
   termios before{};
   REQUIRE(tcgetattr(slave, &before) == 0);
   const std::string config = rmpkit::test::sourcePath("configs/inspection/free_flyer.yaml");
+  const std::string packages = rmpkit::test::sourcePath("tests/robots/ros_ws");  // handed on to the replay
   const pid_t child = fork();
   REQUIRE(child >= 0);
   if (child == 0) {
     close(master);
     if (login_tty(dup(slave)) != 0) _exit(120);  // the pseudo-terminal as its controlling terminal and stdio
     execl(RMPKIT_CLI, RMPKIT_CLI, "live", config.c_str(), "--input", "keyboard", "--rate", "250", "--out", out.c_str(),
-          static_cast<char*>(nullptr));
+          "--package-path", packages.c_str(), static_cast<char*>(nullptr));
     _exit(121);
   }
   std::string screen;
@@ -149,6 +150,7 @@ TEST_CASE("rmpkit live --input keyboard on a pseudo-terminal: keys steer, Ctrl-C
     return -1.0;
   };
   CHECK(column("weight/tree/chart/task1") > column("weight/tree/chart/task0"));
+  CHECK_THAT(readFile(out + "/replay.sh"), Catch::Contains(" --package-path '" + packages + "'"));
   const auto replay = runCli("--version >/dev/null; sh " + out + "/replay.sh --quiet");
   REQUIRE(replay.exit_code == 0);
   const std::string replayed = readFile(out + "/replay/summary.json");

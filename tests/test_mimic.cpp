@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "rmpkit/kinematics.hpp"
+#include "support/plugin_test.hpp"
 #include "support/test_support.hpp"
 
 using namespace rmpkit;
@@ -141,4 +142,43 @@ TEST_CASE("a mimic joint's problems are located", "[robot][mimic][errors]") {
   REQUIRE_THROWS_WITH(RobotModel::fromUrdfString(disjoint, "apart.urdf"),
                       "apart.urdf: error: joint 'j' has no position that keeps mimic joint 'k' (q = 1 q_j + 0) inside "
                       "its limits [0.5, 0.6]; 'j' allows [0, 0.1]");
+}
+
+TEST_CASE("the joint policies refuse a mimic joint by name and say to name its master", "[mimic][errors]") {
+  const auto robot = test::loadRobot("mimic_gripper/mimic_gripper.urdf");
+  const auto root = test::robotRoot(*robot);
+  const std::string prefix = "joint 'right_finger_joint' is a mimic joint of 'left_finger_joint' and has no coordinate "
+                             "of its own; ";
+  const std::pair<const char*, const char*> cases[] = {
+      {"rmp/joint_limits", "its limits already narrow its master's, guard the master"},
+      {"rmp/posture", "its position follows its master's, name the master"},
+      {"rmp/velocity_limits", "its speed limit already narrows its master's, guard the master"},
+  };
+  for (const auto& [id, advice] : cases) {
+    INFO(id);
+    try {
+      test::leafFromYaml(id, "{joints: [joint1, right_finger_joint]}", root, robot);
+      FAIL("expected an error");
+    } catch (const ParameterError& error) {
+      CHECK(std::string(error.what()) == prefix + advice);
+      CHECK(error.index() == 1);
+    }
+  }
+}
+
+TEST_CASE("rmp/joint_limits guards a continuous joint whose mimic joint gives it limits", "[mimic][joint_limits]") {
+  const std::string urdf = R"(<robot name="wheel_and_pointer">
+  <link name="base"/><link name="wheel"/><link name="pointer"/>
+  <joint name="wheel_joint" type="continuous"><parent link="base"/><child link="wheel"/><axis xyz="0 0 1"/></joint>
+  <joint name="pointer_joint" type="revolute"><parent link="wheel"/><child link="pointer"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="0.5" effort="1" velocity="1"/><mimic joint="wheel_joint" multiplier="0.5"/></joint>
+</robot>)";
+  const auto robot = std::make_shared<const RobotModel>(RobotModel::fromUrdfString(urdf, "wheel.urdf"));
+  const Joint& wheel = robot->joints()[robot->jointIndex("wheel_joint")];
+  CHECK(wheel.limits.lower == -2.0);  // 0.5 q in [-1, 0.5]
+  CHECK(wheel.limits.upper == 1.0);
+  // Every guardable joint (the default) is the wheel alone: one rest value is expected, and given by name it loads.
+  REQUIRE_THROWS_WITH(test::leafFromYaml("rmp/joint_limits", "{rest: [0, 0]}", test::robotRoot(*robot), robot),
+                      "got 2 values, expected 1 (one per guarded joint)");
+  CHECK(test::leafFromYaml("rmp/joint_limits", "{joints: [wheel_joint]}", test::robotRoot(*robot), robot) != nullptr);
 }

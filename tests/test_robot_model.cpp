@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -330,6 +331,32 @@ RobotModel gripperWith(const RobotLoadOptions& options, const std::string& ros_p
 }
 
 }  // namespace
+
+TEST_CASE("<visual> meshes resolve as collision meshes do, for the viewer, and one not found stays empty",
+          "[robot][packages]") {
+  const std::string package = test::sourcePath("tests/robots/ros_ws/src/gripper_pkg");
+  const std::string urdf = R"(<robot name="visuals"><link name="base">
+    <visual><geometry><mesh filename="package://rmpkit_test_gripper/meshes/palm.stl"/></geometry></visual>
+    <visual><geometry><mesh filename="../meshes/finger.stl"/></geometry></visual>
+    <visual><geometry><mesh filename="package://rmpkit_test_gripper/meshes/finger.stl"/></geometry></visual>
+    <visual><geometry><mesh filename="package://not_a_package/meshes/x.stl"/></geometry></visual>
+    <visual><geometry><box size="1 1 1"/></geometry></visual></link></robot>)";
+  RobotLoadOptions options;
+  options.packages = {{"rmpkit_test_gripper", package}};
+  const RobotModel robot = RobotModel::fromUrdfString(urdf, package + "/urdf/visuals.urdf", options);
+  const std::map<std::string, std::string> expected = {
+      {"package://rmpkit_test_gripper/meshes/palm.stl", package + "/meshes/palm.stl"},
+      {"../meshes/finger.stl", package + "/meshes/finger.stl"},
+      {"package://rmpkit_test_gripper/meshes/finger.stl", package + "/meshes/finger.stl"},
+      {"package://not_a_package/meshes/x.stl", ""}};
+  CHECK(robot.visualMeshFiles().size() == expected.size());
+  for (const auto& [name, path] : expected) {
+    INFO(name);
+    REQUIRE(robot.visualMeshFiles().count(name) == 1);
+    CHECK(std::filesystem::path(robot.visualMeshFiles().at(name)).lexically_normal() ==
+          std::filesystem::path(path).lexically_normal());
+  }
+}
 
 TEST_CASE("package:// meshes resolve from --package-path, ROS_PACKAGE_PATH, AMENT_PREFIX_PATH and robot.packages",
           "[robot][packages]") {

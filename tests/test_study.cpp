@@ -120,6 +120,49 @@ TEST_CASE("a study's variants that cannot be studied are found before any run, e
   CHECK_FALSE(std::filesystem::exists(options.out_dir + "/runs"));  // nothing ran
 }
 
+TEST_CASE("a study hands its --package-path folders to every variant's configuration", "[study][packages]") {
+  unsetenv("ROS_PACKAGE_PATH");
+  unsetenv("AMENT_PREFIX_PATH");
+  const std::string dir = test::scratchPath("rmpkit_study_package_path");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // The gripper's collision meshes are package:// URLs; its configuration names no package folder, and has no input
+  // source, so once its meshes are found the study stops at that.
+  std::ofstream(dir + "/gripper.yaml")
+      << "robot: {urdf: " << test::sourcePath("tests/robots/ros_ws/src/gripper_pkg/urdf/gripper.urdf") << "}\n"
+      << "world: {obstacles: [{name: ball, type: sphere, radius: 0.05, position: [0.2, 0, 0.1]}]}\n"
+      << "tree:\n  collision:\n    type: map/collision\n    params: {self_collision: false}\n"
+      << "    children: {avoid: {type: rmp/collision_avoidance}}\n";
+  std::ofstream(dir + "/study.yaml") << "study:\n  seeds: [1]\n  variants:\n"
+                                     << "    - {method: m, robot: gripper, config: gripper.yaml}\n";
+  const StudySpec spec = loadStudy(dir + "/study.yaml");
+  auto problems = [&](const std::vector<std::string>& package_paths) {
+    StudyOptions options;
+    options.out_dir = dir + "/out";
+    options.package_paths = package_paths;
+    try {
+      runStudy(spec, options);
+    } catch (const ConfigError& error) {
+      std::string text;
+      for (const auto& d : error.diagnostics()) text += d.message + "\n";
+      return text;
+    }
+    return std::string("no error");
+  };
+  const std::string without = problems({});
+  CHECK_THAT(without, Catch::Contains("cannot be found: package 'rmpkit_test_gripper' was not found"));
+  CHECK_THAT(without, Catch::Contains("--package-path: none given"));
+  CHECK(problems({test::sourcePath("tests/robots/ros_ws")}) ==
+        "variant 'm' (gripper): its configuration has no input source; a study needs one that measures transitions, "
+        "such as input/simulated_operator\n");
+  // On the command line the folder, made absolute, is also one of the options a shard is run again with.
+  const auto run = test::runCli("study " + dir + "/study.yaml --slurm --out " + dir + "/slurm --package-path " +
+                                test::sourcePath("tests/robots/ros_ws"));
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(readText(dir + "/slurm/slurm/shards.sbatch"),
+             Catch::Contains(" --package-path '" + test::sourcePath("tests/robots/ros_ws") + "'"));
+}
+
 TEST_CASE("a study gives the same rows with one job or two, and its shards merge into the whole", "[study]") {
   const StudySpec spec = loadStudy(test::sourcePath("tests/studies/small_study.yaml"));
   REQUIRE(spec.variants.size() == 2);

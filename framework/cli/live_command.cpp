@@ -169,6 +169,8 @@ std::string replayCommand(const LiveArguments& parsed, const Configuration& conf
   command += " --set " + shellQuoted("input={type: input/csv_replay, params: {file: " + out + "/input.csv}}");
   command += " --set " + shellQuoted("simulation.duration=" + shortest(t_end));
   command += " --set simulation.stop_speed=0";
+  for (const auto& folder : parsed.package_paths)
+    command += " --package-path " + shellQuoted(std::filesystem::absolute(folder).lexically_normal().string());
   return command;
 }
 

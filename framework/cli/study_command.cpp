@@ -15,9 +15,9 @@ namespace rmpkit::cli {
 namespace {
 
 constexpr const char* kStudyUsage =
-    "usage: rmpkit study FILE [--out DIR] [--jobs N] [--shard I/N] [--seeds N]\n"
+    "usage: rmpkit study FILE [--out DIR] [--jobs N] [--shard I/N] [--seeds N] [--package-path DIR]...\n"
     "       rmpkit study FILE --slurm [--array-size N] [--partition P] [--time T] [--cpus C] [--submit] [--out DIR] "
-    "[--seeds N]\n"
+    "[--seeds N] [--package-path DIR]...\n"
     "       rmpkit merge CSV_OR_DIR... [--out DIR]";
 
 /// A count option of rmpkit study: a whole number from lowest to highest.
@@ -202,6 +202,8 @@ StudyArguments parseStudyArguments(const std::vector<std::string>& args) {
       a.seeds = parseCount("--seeds", value(), 1, 100000);
     } else if (arg == "--shard") {
       shardOption(a, value());
+    } else if (arg == "--package-path") {
+      a.options.package_paths.push_back(std::filesystem::absolute(value()).lexically_normal().string());
     } else if (!arg.empty() && arg[0] == '-') {
       throw UsageError("unknown option '" + arg + "'\n" + kStudyUsage);
     } else if (a.file.empty()) {
@@ -256,7 +258,10 @@ int runStudyCommand(const std::vector<std::string>& args) {
     spec.seeds.clear();
     for (int s = 1; s <= a.seeds; ++s) spec.seeds.push_back(static_cast<unsigned long long>(s));
   }
-  const std::string rerun_options = a.seeds > 0 ? "--seeds " + std::to_string(a.seeds) : "";
+  // The options a shard is run again with (its commands, Slurm's tasks) and that make it the same study.
+  std::string rerun_options = a.seeds > 0 ? "--seeds " + std::to_string(a.seeds) : "";
+  for (const auto& folder : a.options.package_paths)
+    rerun_options += (rerun_options.empty() ? "" : " ") + std::string("--package-path ") + shellQuoted(folder);
   prepareOutputDirectory("--out", a.out_dir);
   if (a.slurm) return slurmStudy(a, spec, rerun_options);
   StudyOptions& options = a.options;

@@ -28,8 +28,11 @@
 namespace rmpkit::plugins {
 
 bool hasGuardableRange(const Joint& joint) {
-  return !joint.isMimic() && (joint.type == JointType::Revolute || joint.type == JointType::Prismatic) &&
-         std::isfinite(joint.limits.lower) && std::isfinite(joint.limits.upper) && joint.limits.lower < joint.limits.upper;
+  // A continuous joint has finite limits only where a mimic joint narrowed them (its box is then guarded too).
+  const bool limited_type = joint.type == JointType::Revolute || joint.type == JointType::Prismatic ||
+                            joint.type == JointType::Continuous;
+  return !joint.isMimic() && limited_type && std::isfinite(joint.limits.lower) && std::isfinite(joint.limits.upper) &&
+         joint.limits.lower < joint.limits.upper;
 }
 
 JointLimitTerms jointLimitTerms(double q, double qd, double lower, double upper, double sigma, double margin) {
@@ -109,15 +112,11 @@ JointLimits::JointLimits(const PluginContext& context) : settings_(ParamFields<S
       if (hasGuardableRange(joint)) names.push_back(joint.name);
   if (names.empty()) throw ParameterError("joints", "robot '" + robot.name() + "' has no bounded joint to guard");
   for (std::size_t k = 0; k < names.size(); ++k) {
-    const Joint& joint = requireJoint(robot, names[k], "joints", static_cast<int>(k));
-    if (joint.type != JointType::Revolute && joint.type != JointType::Prismatic)
+    const Joint& joint = requireCoordinateJoint(robot, names[k], "joints", static_cast<int>(k),
+                                                "its limits already narrow its master's, guard the master");
+    if (joint.type != JointType::Revolute && joint.type != JointType::Prismatic && !hasGuardableRange(joint))
       throw ParameterError("joints", "joint '" + names[k] + "' is " + jointTypeName(joint.type) +
                                          " and has no position limits; expected revolute or prismatic joints",
-                           "", static_cast<int>(k));
-    if (joint.isMimic())
-      throw ParameterError("joints", "joint '" + names[k] + "' is a mimic joint of '" +
-                                         robot.joints()[joint.mimic_of].name + "' and has no coordinate of its own; its "
-                                         "limits already narrow its master's, guard the master",
                            "", static_cast<int>(k));
     if (!hasGuardableRange(joint)) {
       std::ostringstream range;

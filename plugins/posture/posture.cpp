@@ -73,7 +73,8 @@ class Posture : public rmpkit::LeafPolicy, public rmpkit::IkGuided {
         if (joint.nv == 1) names.push_back(joint.name);
     if (names.empty()) throw rmpkit::ParameterError("joints", "robot '" + robot.name() + "' has no 1-DoF joint");
     for (std::size_t k = 0; k < names.size(); ++k) {
-      const rmpkit::Joint& joint = rmpkit::requireJoint(robot, names[k], "joints", static_cast<int>(k));
+      const rmpkit::Joint& joint = rmpkit::requireCoordinateJoint(
+          robot, names[k], "joints", static_cast<int>(k), "its position follows its master's, name the master");
       if (joint.nv != 1)
         throw rmpkit::ParameterError("joints", "joint '" + names[k] + "' is " + rmpkit::jointTypeName(joint.type) +
                                                    "; expected revolute, continuous or prismatic joints",

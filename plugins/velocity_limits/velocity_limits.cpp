@@ -47,7 +47,9 @@ class VelocityLimits : public rmpkit::LeafPolicy {
     if (names.empty())
       throw rmpkit::ParameterError("joints", "robot '" + robot.name() + "' has no 1-DoF joint with a velocity limit");
     for (std::size_t k = 0; k < names.size(); ++k) {
-      const rmpkit::Joint& joint = rmpkit::requireJoint(robot, names[k], "joints", static_cast<int>(k));
+      const rmpkit::Joint& joint = rmpkit::requireCoordinateJoint(
+          robot, names[k], "joints", static_cast<int>(k),
+          "its speed limit already narrows its master's, guard the master");
       if (joint.nv != 1 || !std::isfinite(joint.limits.velocity))
         throw rmpkit::ParameterError("joints", "joint '" + names[k] + "' has no velocity limit in the URDF", "",
                                      static_cast<int>(k));

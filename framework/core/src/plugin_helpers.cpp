@@ -15,6 +15,15 @@ const Joint& requireJoint(const RobotModel& robot, const std::string& name, cons
                        note.substr(note.find("note: ") + 6), index);
 }
 
+const Joint& requireCoordinateJoint(const RobotModel& robot, const std::string& name, const std::string& parameter,
+                                    int index, const std::string& what_to_do) {
+  const Joint& joint = requireJoint(robot, name, parameter, index);
+  if (joint.isMimic())
+    throw ParameterError(parameter, "joint '" + name + "' is a mimic joint of '" + robot.joints()[joint.mimic_of].name +
+                                        "' and has no coordinate of its own; " + what_to_do, "", index);
+  return joint;
+}
+
 const RobotModel& requireRobot(const PluginContext& context) {
   if (!context.robot) throw ParameterError("", "needs a robot, and this tree has none");
   return *context.robot;

@@ -691,6 +691,16 @@ class UrdfBuilder {
     }
   }
 
+  /// The files of the link's <visual> meshes, resolved as collision meshes are (a viewer draws them).
+  static void addVisualMeshes(RobotModel& model, const urdf::Link& urdf_link, const BuildContext& context) {
+    for (const auto& visual : urdf_link.visual_array) {
+      if (!visual || !visual->geometry || visual->geometry->type != urdf::Geometry::MESH) continue;
+      const std::string& filename = static_cast<const urdf::Mesh&>(*visual->geometry).filename;
+      if (model.visual_mesh_files_.count(filename) == 0)
+        model.visual_mesh_files_[filename] = context.resolver.resolve(filename, context.source).path;
+    }
+  }
+
   static void addLink(RobotModel& model, const urdf::Link& urdf_link, Joint* parent_joint, const BuildContext& context) {
     const std::string& source = context.source;
     const int link_index = static_cast<int>(model.links_.size());
@@ -704,6 +714,7 @@ class UrdfBuilder {
       model.joints_.push_back(*parent_joint);
     }
     addCollisionBodies(model, urdf_link, link_index, context);
+    addVisualMeshes(model, urdf_link, context);
     for (const auto& urdf_joint : urdf_link.child_joints) {
       Joint joint;
       joint.name = urdf_joint->name;

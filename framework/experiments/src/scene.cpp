@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include "rmpkit/capabilities.hpp"
@@ -73,27 +72,16 @@ std::string readText(const std::string& path) {
   return text.str();
 }
 
-/// The meshes the URDF's <visual> elements name, read relative to the URDF's folder, keyed by the name as written.
-void writeVisualMeshes(JsonWriter& json, const std::string& urdf_text, const std::string& urdf_file) {
+/// The meshes the URDF's <visual> elements name, as the robot resolved them (package://, file://, relative to the
+/// URDF), keyed by the name as written; one the robot could not find is left out, and the viewer says it is missing.
+void writeVisualMeshes(JsonWriter& json, const RobotModel& robot) {
   json.key("meshes").beginObject();
-  const std::regex visual(R"(<visual[\s\S]*?</visual>)");
-  const std::regex mesh(R"(<mesh\s[^>]*filename\s*=\s*["']([^"']+)["'][^>]*>)");
-  std::map<std::string, bool> done;
-  const auto folder = std::filesystem::path(urdf_file).parent_path();
-  for (auto v = std::sregex_iterator(urdf_text.begin(), urdf_text.end(), visual); v != std::sregex_iterator(); ++v) {
-    const std::string element = v->str();
-    for (auto m = std::sregex_iterator(element.begin(), element.end(), mesh); m != std::sregex_iterator(); ++m) {
-      const std::string name = (*m)[1];
-      if (done[name]) continue;
-      done[name] = true;
-      std::string path = name.rfind("file://", 0) == 0 ? name.substr(7) : name;
-      if (path.rfind("package://", 0) == 0) continue;  // no package resolution here: the viewer says it is missing
-      if (std::filesystem::path(path).is_relative()) path = (folder / path).string();
-      // urdf-loader applies the element's scale itself: the mesh goes in unscaled.
-      if (const auto loaded = tryLoadMesh(path, Eigen::Vector3d::Ones())) {
-        json.key(name);
-        writeMesh(json, *loaded);
-      }
+  for (const auto& [name, path] : robot.visualMeshFiles()) {
+    if (path.empty()) continue;
+    // urdf-loader applies the element's scale itself: the mesh goes in unscaled.
+    if (const auto loaded = tryLoadMesh(path, Eigen::Vector3d::Ones())) {
+      json.key(name);
+      writeMesh(json, *loaded);
     }
   }
   json.endObject();
@@ -142,7 +130,7 @@ void writeRobot(JsonWriter& json, const Configuration& c) {
   json.key("bodies").beginArray();
   for (const CollisionBody& body : robotBodies(&c.world, robot)) writeBody(json, robot, body);
   json.endArray();
-  writeVisualMeshes(json, urdf, robot.sourceFile());
+  writeVisualMeshes(json, robot);
   json.key("tool_links").value(toolLinks(c));
   json.endObject();
 }

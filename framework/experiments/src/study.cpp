@@ -389,8 +389,10 @@ StudyTable gather(const std::vector<StudyJob>& jobs, const StudySpec& spec, cons
 
 namespace {
 
-LoadOptions loadOptions(const StudyJob& job, const std::shared_ptr<PluginRegistry>& registry) {
+LoadOptions loadOptions(const StudyJob& job, const std::shared_ptr<PluginRegistry>& registry,
+                        const std::vector<std::string>& package_paths) {
   LoadOptions load;
+  load.package_paths = package_paths;
   load.seed = job.seed;
   load.registry = registry;
   load.overrides = job.variant->overrides;
@@ -428,7 +430,8 @@ void studyDiagnostics(const ConfigError& error, const StudyJob& job, std::vector
 /// Loads each distinct (variant, axis values) of the jobs once, in this thread, so that bad input stops the study
 /// before anything runs (and every plugin library the files name is loaded into the shared registry). Throws one
 /// ConfigError with the problems of every variant.
-void checkConfigurations(const std::vector<StudyJob>& jobs, const std::shared_ptr<PluginRegistry>& registry) {
+void checkConfigurations(const std::vector<StudyJob>& jobs, const std::shared_ptr<PluginRegistry>& registry,
+                         const StudyOptions& options) {
   std::vector<std::pair<const StudyVariant*, std::vector<const StudyAxisValue*>>> seen;
   std::vector<Diagnostic> problems;
   for (const StudyJob& job : jobs) {
@@ -436,7 +439,8 @@ void checkConfigurations(const std::vector<StudyJob>& jobs, const std::shared_pt
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
     seen.push_back(key);
     try {
-      const Configuration configuration = loadConfiguration(job.variant->config, loadOptions(job, registry));
+      const Configuration configuration =
+          loadConfiguration(job.variant->config, loadOptions(job, registry, options.package_paths));
       if (dynamic_cast<const RunReporting*>(configuration.input.get()) == nullptr)
         problems.push_back(Diagnostic{job.variant->place, "", configuration.input_id,
                                       "variant '" + job.variant->method + "' (" + job.variant->robot + "): " +
@@ -464,14 +468,15 @@ StudyTable runStudy(const StudySpec& spec, const StudyOptions& options) {
     if (options.warn) options.warn(line);
     else std::cerr << "warning: " << line << "\n";
   }
-  checkConfigurations(jobs, registry);
+  checkConfigurations(jobs, registry, options);
   std::atomic<std::size_t> next{0};
   std::mutex progress_mutex;
   auto worker = [&] {
     for (std::size_t j = next++; j < jobs.size(); j = next++) {
       const std::string name = runName(jobs[j], spec.axes);
       try {
-        const Configuration configuration = loadConfiguration(jobs[j].variant->config, loadOptions(jobs[j], registry));
+        const Configuration configuration =
+            loadConfiguration(jobs[j].variant->config, loadOptions(jobs[j], registry, options.package_paths));
         runJob(jobs[j], configuration, options.out_dir, name);
         if (options.progress) {
           std::lock_guard<std::mutex> lock(progress_mutex);

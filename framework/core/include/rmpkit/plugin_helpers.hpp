@@ -18,6 +18,11 @@ namespace rmpkit {
 /// The joint named in entry `index` of list parameter `parameter`; throws ParameterError with the nearest names.
 const Joint& requireJoint(const RobotModel& robot, const std::string& name, const std::string& parameter, int index);
 
+/// As requireJoint, for a joint with a coordinate of its own: a mimic joint (q = m q_master + c) throws ParameterError
+/// naming its master, and `what_to_do` says what to name instead.
+const Joint& requireCoordinateJoint(const RobotModel& robot, const std::string& name, const std::string& parameter,
+                                    int index, const std::string& what_to_do);
+
 /// The experiment's robot; throws ParameterError "needs a robot, and this tree has none" without one.
 const RobotModel& requireRobot(const PluginContext& context);
 

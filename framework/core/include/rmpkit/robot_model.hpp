@@ -115,6 +115,9 @@ class RobotModel {
   const std::vector<Link>& links() const { return links_; }
   const std::vector<Joint>& joints() const { return joints_; }  ///< parents before children
   const std::vector<CollisionBody>& collisionBodies() const { return collision_bodies_; }
+  /// Every <visual> <mesh> filename as written → the file it resolves to (package://, file://, relative to the
+  /// URDF; the same search as collision meshes), empty where none was found. For viewers; the controller never reads it.
+  const std::map<std::string, std::string>& visualMeshFiles() const { return visual_mesh_files_; }
   const Pose& rootPose() const { return root_pose_; }
   bool hasFloatingJoint() const { return has_floating_; }
   /// What loading noticed and accepted, one "file:line:col: warning: ..." per entry (e.g. a <limit> without bounds).
@@ -162,6 +165,7 @@ class RobotModel {
   std::vector<Link> links_;
   std::vector<Joint> joints_;
   std::vector<CollisionBody> collision_bodies_;
+  std::map<std::string, std::string> visual_mesh_files_;
   std::vector<std::string> warnings_;
 };
 

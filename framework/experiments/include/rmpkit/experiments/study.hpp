@@ -86,6 +86,7 @@ struct StudyOptions {
   int jobs = 1;
   int shard_index = 1, shard_count = 1;
   std::string out_dir;                 ///< each run writes out_dir/runs/<method>-<robot>-<seed>/
+  std::vector<std::string> package_paths;  ///< folders of ROS packages for every variant's package:// meshes
   std::function<void(const std::string&)> progress;  ///< one line per finished run, or empty
   std::function<void(const std::string&)> warn;      ///< a problem that does not stop the study; empty: stderr
 };
