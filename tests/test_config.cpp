@@ -214,6 +214,20 @@ TEST_CASE("a run writes log.csv and summary.json that agree with a direct simula
   std::filesystem::remove_all(out);
 }
 
+TEST_CASE("a plugin whose createWorkspace() throws is a configuration error at its node", "[config][errors]") {
+  const std::string plugins = std::string("plugins: [") + RMPKIT_TEST_PLUGIN_DIR + "/rmpkit_test_kinds.so]\n";
+  std::string yaml = reachConfig(plugins);
+  yaml.replace(yaml.find("  joints:"), 0, "  broken: {type: test/workspace_throws}\n");
+  CHECK_THAT(errorsOf(yaml), Catch::Contains("test.yaml:13:18: error: /tree/broken (test/workspace_throws): cannot be "
+                                             "created: test/workspace_throws: thrown on purpose"));
+  CHECK_THAT(errorsOf(yaml, {"tree.broken.params.foreign=true"}),
+             Catch::Contains("test.yaml:13:18: error: /tree/broken (test/workspace_throws): cannot be created: its "
+                             "createWorkspace() threw a value that is not a std::exception"));
+  CHECK_THAT(errorsOf(reachConfig(plugins + "adapter: {type: test/switch_weights, params: {workspace_throws_int: true}}\n")),
+             Catch::Contains("error: /adapter (test/switch_weights): cannot be created: its createWorkspace() threw a "
+                             "value that is not a std::exception"));
+}
+
 TEST_CASE("a leaf that turns NaN is left out, counted by path, and max_faults makes the run fail", "[config][run]") {
   const std::string plugins = std::string("plugins: [") + RMPKIT_TEST_PLUGIN_DIR + "]\n";
   std::string yaml = reachConfig(plugins);

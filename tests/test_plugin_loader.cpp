@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "rmpkit/controller.hpp"
 #include "rmpkit/plugin_registry.hpp"
 #include "support/plugin_test.hpp"
 #include "support/test_support.hpp"
@@ -169,6 +170,32 @@ TEST_CASE("a plugin constructor that throws a non-std::exception gives an error 
                       registry.find("test/constructor_throws_int")->library_path +
                           ": error: plugin 'test/constructor_throws_int': its constructor threw a value that is not a "
                           "std::exception");
+}
+
+TEST_CASE("a createWorkspace() that throws a non-std::exception is an error naming the node", "[plugins]") {
+  PluginRegistry registry;
+  registry.loadLibrary(testPlugin("test_kinds"));
+  const ParentSpace space{3, 3, false, nullptr};
+  for (const bool foreign : {false, true}) {
+    const Parameters params = parseParameters(foreign ? "{foreign: true}" : "{}",
+                                              registry.find("test/workspace_throws")->schema, "p.yaml");
+    auto tree = std::make_shared<RmpTree>(3);
+    tree->addLeaf(tree->root(), "w", registry.createLeaf("test/workspace_throws", PluginContext{params, space, nullptr,
+                                                                                           "/tree/w", 0}),
+                  NodeOptions(1.0, true, "test/workspace_throws"));
+    // A std::exception keeps the plugin's own message (what its tests check); another value is named here.
+    const std::string expected = foreign ? "/tree/w (test/workspace_throws): error: createWorkspace() threw a value "
+                                           "that is not a std::exception"
+                                         : "test/workspace_throws: thrown on purpose";
+    REQUIRE_THROWS_WITH(tree->createData(), expected);
+    REQUIRE_THROWS_WITH(Controller(tree, 0.01), expected);
+  }
+  // An adapter's, when a controller is built from it.
+  const Parameters params = parseParameters("{workspace_throws_int: true}", registry.find("test/switch_weights")->schema,
+                                            "p.yaml");
+  const auto adapter = registry.createAdapter("test/switch_weights", PluginContext{params, space, nullptr, "/adapter", 0});
+  REQUIRE_THROWS_WITH(Controller(std::make_shared<RmpTree>(3), 0.01, nullptr, adapter),
+                      "error: the adapter's createWorkspace() threw a value that is not a std::exception");
 }
 
 TEST_CASE("a duplicate id names both libraries", "[plugins]") {

@@ -132,7 +132,8 @@ TEST_CASE("a study hands its --package-path folders to every variant's configura
       << "robot: {urdf: " << test::sourcePath("tests/robots/ros_ws/src/gripper_pkg/urdf/gripper.urdf") << "}\n"
       << "world: {obstacles: [{name: ball, type: sphere, radius: 0.05, position: [0.2, 0, 0.1]}]}\n"
       << "tree:\n  collision:\n    type: map/collision\n    params: {self_collision: false}\n"
-      << "    children: {avoid: {type: rmp/collision_avoidance}}\n";
+      << "    children: {avoid: {type: rmp/collision_avoidance}}\n"
+      << "simulation: {duration: 1}\n";
   std::ofstream(dir + "/study.yaml") << "study:\n  seeds: [1]\n  variants:\n"
                                      << "    - {method: m, robot: gripper, config: gripper.yaml}\n";
   const StudySpec spec = loadStudy(dir + "/study.yaml");
@@ -160,7 +161,7 @@ TEST_CASE("a study hands its --package-path folders to every variant's configura
                                 test::sourcePath("tests/robots/ros_ws"));
   REQUIRE(run.exit_code == 0);
   CHECK_THAT(readText(dir + "/slurm/slurm/shards.sbatch"),
-             Catch::Contains(" --package-path '" + test::sourcePath("tests/robots/ros_ws") + "'"));
+             Catch::Contains(" --package-path " + test::sourcePath("tests/robots/ros_ws") + "\n"));
 }
 
 TEST_CASE("a study gives the same rows with one job or two, and its shards merge into the whole", "[study]") {

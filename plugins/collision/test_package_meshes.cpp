@@ -31,11 +31,16 @@ Configuration gripperScene(const std::string& packages_yaml) {
 
 }  // namespace
 
-TEST_CASE("map/collision measures a robot's package:// STL meshes at their known distances", "[collision][packages]") {
+TEST_CASE("map/collision measures a robot's package:// STL meshes at their known distances, as meshes and as hulls",
+          "[collision][packages]") {
   const Configuration scene = gripperScene("  packages: {rmpkit_test_gripper: ros_ws/src/gripper_pkg}\n");
   const auto robot = scene.robot;
-  const auto map = makeMap(robot, scene.world, "{influence_radius: 1.0, self_collision: false, max_active_pairs: 3}");
+  const bool hulls = GENERATE(false, true);
+  INFO((hulls ? "meshes: hull" : "meshes: mesh"));
+  const auto map = makeMap(robot, scene.world, std::string("{influence_radius: 1.0, self_collision: false, ") +
+                                                   "max_active_pairs: 3, meshes: " + (hulls ? "hull}" : "mesh}"));
   REQUIRE(map->pairs().size() == 3);
+  for (const auto& body : map->bodies()) CHECK((body.shape.hull != nullptr) == hulls);
   auto workspace = map->createWorkspace(test::robotRoot(*robot));
   Kinematics kinematics(*robot);
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(robot->nq()), v = Eigen::VectorXd::Zero(robot->nv());

@@ -1,4 +1,4 @@
-// Test plugins of every kind: an adapter, an input source, and a leaf that turns NaN after a time.
+// Test plugins of every kind: an adapter, an input source, and leaves that turn NaN or throw.
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -16,13 +16,16 @@ class SwitchWeights : public rmpkit::Adapter {
     s.number("weight", "weight of the mission nodes after the switch", "").defaultsTo(0.5).min(0);
     s.number("after", "switch time", "s").defaultsTo(0.0).min(0);
     s.boolean("need_mission", "refuse a tree without mission nodes").defaultsTo(false);
+    s.boolean("workspace_throws_int", "createWorkspace() throws an int").defaultsTo(false);
     return s;
   }
   explicit SwitchWeights(const rmpkit::PluginContext& context)
       : weight_(context.params.number("weight")), after_(context.params.number("after")),
-        need_mission_(context.params.boolean("need_mission")) {}
+        need_mission_(context.params.boolean("need_mission")),
+        workspace_throws_int_(context.params.boolean("workspace_throws_int")) {}
   int dim() const override { return rmpkit::kAnyDimension; }
   std::unique_ptr<rmpkit::Workspace> createWorkspace(const rmpkit::RmpTree& tree) const override {
+    if (workspace_throws_int_) throw 5;
     bool any = false;
     for (const auto& node : tree.nodes()) any = any || node.initial.mission;
     if (need_mission_ && !any) throw rmpkit::ParameterError("need_mission", "the tree has no mission node");
@@ -38,6 +41,7 @@ class SwitchWeights : public rmpkit::Adapter {
  private:
   double weight_, after_;
   bool need_mission_;
+  bool workspace_throws_int_;
 };
 
 /// u_H = value, always.
@@ -118,6 +122,30 @@ class ForeignThrowInConstructor : public rmpkit::LeafPolicy {
   bool evaluate(const rmpkit::LeafInput&, rmpkit::LeafOutput&, rmpkit::Workspace*) const override { return true; }
 };
 
+/// Damping whose createWorkspace() throws: a std::runtime_error, or with `foreign: true` an int.
+class WorkspaceThrows : public rmpkit::LeafPolicy {
+ public:
+  static rmpkit::ParamSchema schema() {
+    rmpkit::ParamSchema s;
+    s.boolean("foreign", "throw an int rather than a std::exception").defaultsTo(false);
+    return s;
+  }
+  explicit WorkspaceThrows(const rmpkit::PluginContext& context) : foreign_(context.params.boolean("foreign")) {}
+  int dim() const override { return rmpkit::kAnyDimension; }
+  std::unique_ptr<rmpkit::Workspace> createWorkspace(int) const override {
+    if (foreign_) throw 9;
+    throw std::runtime_error("test/workspace_throws: thrown on purpose");
+  }
+  bool evaluate(const rmpkit::LeafInput& in, rmpkit::LeafOutput& out, rmpkit::Workspace*) const override {
+    out.M.setIdentity();
+    out.f = -in.xd;
+    return true;
+  }
+
+ private:
+  bool foreign_;
+};
+
 }  // namespace
 
 RMPKIT_PLUGIN_LIBRARY(rmpkit::adapterPlugin<SwitchWeights>("test/switch_weights", "sets mission weights at a time"),
@@ -125,4 +153,6 @@ RMPKIT_PLUGIN_LIBRARY(rmpkit::adapterPlugin<SwitchWeights>("test/switch_weights"
                       rmpkit::leafPlugin<NanAfter>("test/nan_after", "damping that turns NaN after a time"),
                       rmpkit::leafPlugin<ThrowAfter>("test/throw_after", "damping whose evaluate() throws after a time"),
                       rmpkit::leafPlugin<ForeignThrowInConstructor>("test/constructor_throws_int",
-                                                                    "a leaf whose constructor throws an int"))
+                                                                    "a leaf whose constructor throws an int"),
+                      rmpkit::leafPlugin<WorkspaceThrows>("test/workspace_throws",
+                                                          "damping whose createWorkspace() throws"))

@@ -2,6 +2,7 @@
 
 #include <limits>
 
+#include "plugin_boundary.hpp"
 #include "rmpkit/capabilities.hpp"
 
 namespace rmpkit {
@@ -41,8 +42,12 @@ Controller::Controller(std::shared_ptr<const RmpTree> tree, double dt, std::shar
 
 void Controller::prepare() {
   data_ = tree_->createData();
-  input_workspace_ = input_ ? input_->createWorkspace(*tree_) : nullptr;
-  adapter_workspace_ = adapter_ ? adapter_->createWorkspace(*tree_) : nullptr;
+  input_workspace_ = input_ ? callAtSetUp("error: the input source's createWorkspace()",
+                                          [&] { return input_->createWorkspace(*tree_); })
+                            : nullptr;
+  adapter_workspace_ = adapter_ ? callAtSetUp("error: the adapter's createWorkspace()",
+                                              [&] { return adapter_->createWorkspace(*tree_); })
+                                : nullptr;
   u_.setZero();
   // Leaves that read the operator's input (rmp/operator_velocity) see this step's u_H.
   data_.setOperatorInput(u_.size() > 0 ? &u_ : nullptr);

@@ -1,5 +1,6 @@
 #include "rmpkit/tree.hpp"
 
+#include "plugin_boundary.hpp"
 #include "rmpkit/symmetric_eigen.hpp"
 
 #include <algorithm>
@@ -169,8 +170,10 @@ TreeData RmpTree::createData() const {
       data.MJ_tmp_[i] = Eigen::MatrixXd::Zero(node.dim, parent_dim);
     }
     if (node.diagonal) data.f_tmp_[i] = Eigen::VectorXd::Zero(node.dim);  // the metric's diagonal m
-    if (node.map) data.workspace_[i] = node.map->createWorkspace(parentSpace(node.parent));
-    if (node.leaf) data.workspace_[i] = node.leaf->createWorkspace(node.dim);
+    const std::string call = node.path + (node.type.empty() ? "" : " (" + node.type + ")") + ": error: createWorkspace()";
+    if (node.map)
+      data.workspace_[i] = callAtSetUp(call, [&] { return node.map->createWorkspace(parentSpace(node.parent)); });
+    if (node.leaf) data.workspace_[i] = callAtSetUp(call, [&] { return node.leaf->createWorkspace(node.dim); });
     if (node.map) data.owners_.push_back(node.map);  // a workspace's code lives with its map or leaf
     if (node.leaf) data.owners_.push_back(node.leaf);
   }

@@ -59,7 +59,7 @@ bool selectCoordinates(YamlReader& reader, const YAML::Node& space_node, const E
     const double value = select[k];
     if (value != std::floor(value) || value < 0 || value >= static_cast<double>(stacked.size())) {
       reader.error(child(space_node, "select")[static_cast<std::size_t>(k)], "input_space.select." + std::to_string(k),
-                   "/input_space", "", "entry " + std::to_string(k) + " is not a coordinate index; got " +
+                   "/input_space", "", "'select' entry " + std::to_string(k) + " is not a coordinate index; got " +
                    numberText(value) + ", expected a whole number from 0 to " + std::to_string(stacked.size() - 1));
       ok = false;
       continue;
@@ -88,7 +88,7 @@ void readInputSpace(YamlReader& reader, const YAML::Node& root, Configuration& c
   if (!selectCoordinates(reader, space_node, section.select, stacked, labels, *space)) return;
   if (section.scale.size() != space->dim()) {
     reader.error(child(space_node, "scale"), "input_space.scale", "/input_space", "",
-                 "got " + std::to_string(section.scale.size()) + " values, expected " + std::to_string(space->dim()) +
+                 "'scale' has " + std::to_string(section.scale.size()) + " values, expected " + std::to_string(space->dim()) +
                      " (one per coordinate of H: " + joined(space->labels) + ")");
     return;
   }
@@ -155,6 +155,9 @@ void readPluginSection(YamlReader& reader, const YAML::Node& root, const char* s
     reader.reportPluginError(problem, child(node, "params"), type_node, section, path, id);
   } catch (const std::exception& problem) {
     reader.error(type_node, std::string(section) + ".type", path, id, std::string("cannot be created: ") + problem.what());
+  } catch (...) {  // the constructor's non-std throws are the registry's; createWorkspace() is called here
+    reader.error(type_node, std::string(section) + ".type", path, id,
+                 "cannot be created: its createWorkspace() threw a value that is not a std::exception");
   }
 }
 

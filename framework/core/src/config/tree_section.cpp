@@ -129,16 +129,21 @@ class TreeBuilder {
         auto map = c_.registry->createTaskMap(id, context);
         const std::string reason = map->checkParent(space);
         if (!reason.empty()) return misfit(reason);
+        map->createWorkspace(space);  // once here, so that what it throws is reported at the node
         return c_.tree->addTaskMap(parent, name, map, options);
       }
       auto leaf = c_.registry->createLeaf(id, context);
       const std::string reason = leaf->checkParent(space);
       if (!reason.empty()) return misfit(reason);
+      leaf->createWorkspace(space.velocity_dim);
       return c_.tree->addLeaf(parent, name, leaf, options);
     } catch (const ParameterError& problem) {
       reader_.reportPluginError(problem, params_node, type_node, yaml_path, path, id);
     } catch (const std::exception& problem) {
       reader_.error(type_node, yaml_path + ".type", path, id, std::string("cannot be created: ") + problem.what());
+    } catch (...) {  // the constructor's non-std throws are the registry's; createWorkspace() is called here
+      reader_.error(type_node, yaml_path + ".type", path, id,
+                    "cannot be created: its createWorkspace() threw a value that is not a std::exception");
     }
     return std::nullopt;
   }

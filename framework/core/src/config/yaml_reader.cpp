@@ -246,7 +246,13 @@ Parameters YamlReader::validate(const YAML::Node& map, const YAML::Node& owner, 
   const std::size_t before = diagnostics.size();
   const bool is_map = map.IsDefined() && !map.IsNull() && map.IsMap();
   if (map.IsDefined() && !map.IsNull() && !map.IsMap()) {
-    error(map, yaml_path, path, plugin, std::string("expected a mapping of ") + nouns + "; got " + describeFound(map));
+    // A section ("simulation") or a list entry ("world.obstacles.0") is named by its path; a key inside a node
+    // ("params", "motion") by its name.
+    const std::size_t dot = yaml_path.rfind('.');
+    const std::string key = dot == std::string::npos ? "" : yaml_path.substr(dot + 1);
+    const bool named = !key.empty() && key.find_first_not_of("0123456789") != std::string::npos;
+    const std::string what = named ? "'" + key + "' must be a mapping of " : std::string("expected a mapping of ");
+    error(map, yaml_path, path, plugin, what + nouns + "; got " + describeFound(map));
     *ok = false;
     return parameters;
   } else if (is_map) {
