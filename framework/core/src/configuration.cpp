@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "config/overrides.hpp"
@@ -39,10 +40,55 @@ using namespace config;
 const std::vector<std::string> kTopKeys = {"robot", "world", "tree", "input_space", "adapter", "input", "simulation",
                                            "outputs", "plugins", "seed", "space"};
 
+/// "FILE:LINE:COL" of a mark.
+std::string placeOf(const std::string& source, const YAML::Mark& mark) {
+  return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+/// An override below an alias or its anchor would change every place that shares the value (yaml-cpp keeps one
+/// node for both): the error for it, or nullopt. path: the override's place as the validator names it.
+std::optional<Diagnostic> sharedOverride(const std::vector<AliasUse>& aliases, const std::string& path,
+                                         const std::string& expression, const std::string& source) {
+  for (const auto& alias : aliases) {
+    const bool at_alias = aliasHolding({alias}, path) != nullptr;
+    const bool at_anchor = path == alias.anchor_path || path.rfind(alias.anchor_path + ".", 0) == 0;
+    if (!at_alias && !at_anchor) continue;
+    const std::string alias_text = "the YAML alias *" + alias.anchor + " at '" + alias.path + "' (" +
+                                   placeOf(source, alias.mark) + ")";
+    const std::string anchor_text = "the anchor &" + alias.anchor + " at '" + alias.anchor_path + "' (" +
+                                    placeOf(source, alias.anchor_mark) + ")";
+    return Diagnostic{"--set " + expression, "", "",
+                      "'" + path + "' lies in " + (at_alias ? alias_text + ", one value with " + anchor_text
+                                                            : anchor_text + ", one value with " + alias_text) +
+                          ": setting it would change both",
+                      {"write the values out in place of the alias, or edit the anchor to change every place"}};
+  }
+  return std::nullopt;
+}
+
+/// Applies one override, unless it lands on a value an alias shares (then its error): tried on a copy first, which
+/// tells where it lands.
+void applyUnshared(YAML::Node& root, const std::string& expression, const std::vector<AliasUse>& aliases,
+                   const std::string& source, std::vector<Diagnostic>& diagnostics,
+                   std::vector<std::pair<std::string, std::string>>& applied) {
+  if (!aliases.empty()) {
+    YAML::Node trial = YAML::Clone(root);
+    std::vector<Diagnostic> trial_problems;
+    std::vector<std::pair<std::string, std::string>> trial_applied;
+    applyOverride(trial, expression, trial_problems, trial_applied);
+    if (!trial_applied.empty())
+      if (auto problem = sharedOverride(aliases, trial_applied.front().first, expression, source)) {
+        diagnostics.push_back(std::move(*problem));
+        return;
+      }
+  }
+  applyOverride(root, expression, diagnostics, applied);
+}
+
 /// The document with the overrides applied; the reader that locates values under them at "--set EXPR".
 YAML::Node prepareDocument(const std::string& yaml, const std::string& source, const std::string& base_dir,
                            const LoadOptions& options, std::vector<Diagnostic>& diagnostics,
-                           std::vector<std::pair<std::string, std::string>>& applied) {
+                           std::vector<std::pair<std::string, std::string>>& applied, std::vector<AliasUse>& aliases) {
   YAML::Node root = parseDocument(yaml, source);
   if (!root.IsMap()) {
     const YamlReader plain(source, base_dir);
@@ -50,7 +96,9 @@ YAML::Node prepareDocument(const std::string& yaml, const std::string& source, c
                                   "", "", "the file must be a mapping with 'robot', 'tree' and 'simulation'; got " +
                                   describeFound(root), {}}});
   }
-  for (const auto& expression : options.overrides) applyOverride(root, expression, diagnostics, applied);
+  if (yaml.find('*') != std::string::npos) aliases = scanAliases(yaml);
+  for (const auto& expression : options.overrides)
+    applyUnshared(root, expression, aliases, source, diagnostics, applied);
   return root;
 }
 
@@ -58,8 +106,10 @@ Configuration build(const std::string& yaml, const std::string& source, const st
                     const LoadOptions& options) {
   std::vector<Diagnostic> override_problems;
   std::vector<std::pair<std::string, std::string>> applied;
-  const YAML::Node root = prepareDocument(yaml, source, base_dir, options, override_problems, applied);
+  std::vector<AliasUse> aliases;
+  const YAML::Node root = prepareDocument(yaml, source, base_dir, options, override_problems, applied, aliases);
   YamlReader reader(source, base_dir, applied);
+  reader.setAliases(std::move(aliases));
   reader.diagnostics = override_problems;
   Configuration configuration;
   configuration.config_file = source;

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include "rmpkit/errors.hpp"
 
@@ -61,6 +65,134 @@ YAML::Node parseDocument(const std::string& text, const std::string& source) {
   }
 }
 
+namespace {
+
+/// Builds the place of every node from the parser's events and records each alias with its anchor.
+class AliasScanner : public YAML::EventHandler {
+ public:
+  std::vector<AliasUse> aliases;
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t anchor) override { leaf(anchor); }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t anchor, const std::string& value) override {
+    if (!frames_.empty() && frames_.back().map && frames_.back().expecting_key) {
+      frames_.back().key = value;
+      frames_.back().expecting_key = false;
+      return;
+    }
+    leaf(anchor);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    const auto place = nextPlace();
+    const auto found = anchors_.find(anchor);
+    if (place && found != anchors_.end())
+      aliases.push_back(AliasUse{normalized(*place), mark, found->second.name, found->second.path, found->second.mark});
+    advance();
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(false, anchor);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(true, anchor);
+  }
+  void OnMapEnd() override { close(); }
+  void OnAnchor(const YAML::Mark& mark, const std::string& name) override { pending_ = Anchor{name, "", mark}; }
+
+ private:
+  struct Frame {
+    bool map = false;
+    std::optional<std::vector<std::string>> path;  ///< nullopt inside a mapping used as a key
+    bool expecting_key = true;                     ///< a mapping's next node is a key
+    std::string key;                               ///< a mapping's current key
+    std::size_t index = 0;                         ///< a sequence's next entry
+  };
+  struct Anchor {
+    std::string name, path;
+    YAML::Mark mark;
+  };
+
+  /// The place of the node that comes next (nullopt for a key, or inside one).
+  std::optional<std::vector<std::string>> nextPlace() const {
+    if (frames_.empty()) return std::vector<std::string>{};
+    const Frame& parent = frames_.back();
+    if (!parent.path || (parent.map && parent.expecting_key)) return std::nullopt;
+    std::vector<std::string> place = *parent.path;
+    place.push_back(parent.map ? parent.key : std::to_string(parent.index));
+    return place;
+  }
+  /// After a node of the parent: the mapping expects a key again, the sequence its next entry.
+  void advance() {
+    if (frames_.empty()) return;
+    Frame& parent = frames_.back();
+    if (parent.map) parent.expecting_key = !parent.expecting_key;
+    else ++parent.index;
+  }
+  void remember(YAML::anchor_t anchor, const std::optional<std::vector<std::string>>& place) {
+    if (anchor != YAML::NullAnchor && pending_ && place) anchors_[anchor] = Anchor{pending_->name, normalized(*place), pending_->mark};
+    pending_.reset();
+  }
+  void leaf(YAML::anchor_t anchor) {
+    remember(anchor, nextPlace());
+    advance();
+  }
+  void open(bool map, YAML::anchor_t anchor) {
+    const auto place = nextPlace();
+    remember(anchor, place);
+    Frame frame;
+    frame.map = map;
+    frame.path = place;
+    frames_.push_back(frame);
+  }
+  void close() {
+    frames_.pop_back();
+    advance();
+  }
+  /// Dotted, as the validator names places: tree nodes' 'children' left out (tree.hand.reach.params.k_p).
+  static std::string normalized(const std::vector<std::string>& place) {
+    std::string text;
+    bool node_chain = !place.empty() && place[0] == "tree";
+    for (std::size_t i = 0; i < place.size(); ++i) {
+      if (node_chain && i >= 2 && i % 2 == 0) {
+        if (place[i] == "children") continue;
+        node_chain = false;
+      }
+      text += (text.empty() ? "" : ".") + place[i];
+    }
+    return text;
+  }
+
+  std::vector<Frame> frames_;
+  std::map<YAML::anchor_t, Anchor> anchors_;
+  std::optional<Anchor> pending_;
+};
+
+bool under(const std::string& yaml_path, const std::string& place) {
+  return yaml_path == place || (yaml_path.size() > place.size() && yaml_path.compare(0, place.size(), place) == 0 &&
+                                yaml_path[place.size()] == '.');
+}
+
+}  // namespace
+
+std::vector<AliasUse> scanAliases(const std::string& text) {
+  AliasScanner scanner;
+  std::istringstream in(text);
+  try {
+    YAML::Parser parser(in);
+    parser.HandleNextDocument(scanner);
+  } catch (const YAML::Exception&) {  // parseDocument has reported it
+  }
+  return scanner.aliases;
+}
+
+const AliasUse* aliasHolding(const std::vector<AliasUse>& aliases, const std::string& yaml_path) {
+  const AliasUse* best = nullptr;
+  for (const auto& alias : aliases)
+    if (under(yaml_path, alias.path) && (best == nullptr || alias.path.size() > best->path.size())) best = &alias;
+  return best;
+}
+
 YamlReader::YamlReader(std::string source, std::string base_dir,
                        std::vector<std::pair<std::string, std::string>> overrides)
     : source_(std::move(source)), base_dir_(std::move(base_dir)), overrides_(std::move(overrides)) {}
@@ -68,14 +200,24 @@ YamlReader::YamlReader(std::string source, std::string base_dir,
 std::string YamlReader::locate(const YAML::Node& node, const std::string& yaml_path) const {
   for (const auto& [path, expression] : overrides_)
     if (yaml_path == path || yaml_path.rfind(path + ".", 0) == 0) return "--set " + expression;
-  const YAML::Mark mark = node.Mark();
+  // Through an alias yaml-cpp's node is the anchor's, with the anchor's place: point at the alias instead.
+  const AliasUse* alias = aliasHolding(aliases_, yaml_path);
+  const YAML::Mark mark = alias ? alias->mark : node.Mark();
   if (mark.line < 0) return source_;
   return source_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
 
 void YamlReader::error(const YAML::Node& at, const std::string& yaml_path, const std::string& path,
                        const std::string& plugin, const std::string& message, std::vector<std::string> notes) {
-  diagnostics.push_back(Diagnostic{locate(at, yaml_path), path, plugin, message, std::move(notes)});
+  const std::string location = locate(at, yaml_path);
+  if (const AliasUse* alias = aliasHolding(aliases_, yaml_path); alias && location.rfind("--set ", 0) != 0) {
+    const YAML::Mark value = at.Mark();
+    notes.push_back("through the alias *" + alias->anchor + ": the value is written at " + source_ + ":" +
+                    std::to_string(value.line + 1) + ":" + std::to_string(value.column + 1) + ", under the anchor &" +
+                    alias->anchor + " (" + source_ + ":" + std::to_string(alias->anchor_mark.line + 1) + ":" +
+                    std::to_string(alias->anchor_mark.column + 1) + ")");
+  }
+  diagnostics.push_back(Diagnostic{location, path, plugin, message, std::move(notes)});
 }
 
 std::string YamlReader::resolvePath(const std::string& path) const {

@@ -33,6 +33,19 @@ std::string documentSizeProblem(std::size_t size, const char* what);
 /// longer than kMaxDocumentBytes.
 YAML::Node parseDocument(const std::string& text, const std::string& source);
 
+/// Where a document uses an alias (*name): yaml-cpp's node there is the anchor's own, with the anchor's marks.
+struct AliasUse {
+  std::string path;         ///< the alias's place, as the validator names paths (child nodes without 'children')
+  YAML::Mark mark;          ///< where *name is written
+  std::string anchor;       ///< the anchor's name
+  std::string anchor_path;  ///< the anchored value's place
+  YAML::Mark anchor_mark;   ///< where &name is written
+};
+/// Every alias of a YAML text, in document order, from the parser's events (the text is valid: parseDocument read it).
+std::vector<AliasUse> scanAliases(const std::string& text);
+/// The alias whose place holds the value at yaml_path (the longest such), or null.
+const AliasUse* aliasHolding(const std::vector<AliasUse>& aliases, const std::string& yaml_path);
+
 /// One file's reader: where messages point, the overrides applied to it, and every diagnostic so far.
 class YamlReader {
  public:
@@ -68,6 +81,8 @@ class YamlReader {
   std::vector<Diagnostic> sorted(const std::vector<std::string>& override_order) const;
 
   const std::string& source() const { return source_; }
+  /// The document's aliases (scanAliases): a value reached through one is located at the alias, with a note.
+  void setAliases(std::vector<AliasUse> aliases) { aliases_ = std::move(aliases); }
 
  private:
   std::optional<ParamValue> convertScalar(const YAML::Node& value, const ParamSpec& spec);
@@ -75,6 +90,7 @@ class YamlReader {
                                           const std::string& path, const std::string& plugin, const std::string& what);
   std::optional<ParamValue> convertList(const YAML::Node& value, const ParamSpec& spec, const std::string& yaml_path,
                                         const std::string& path, const std::string& plugin, const std::string& what);
+  std::vector<AliasUse> aliases_;
   std::string source_;
   std::string base_dir_;
   std::vector<std::pair<std::string, std::string>> overrides_;
