@@ -265,6 +265,16 @@ int readSpace(YamlReader& reader, const YAML::Node& root, Configuration& configu
   return ok ? dim : 0;
 }
 
+namespace {
+
+/// The key a problem of duration / dt is shown at: the one a --set gave, else dt where written, else duration.
+std::string stepsKey(const YamlReader& reader, const YAML::Node& node) {
+  if (reader.locate(child(node, "duration"), "simulation.duration").rfind("--set ", 0) == 0) return "duration";
+  return child(node, "dt").IsDefined() ? "dt" : "duration";
+}
+
+}  // namespace
+
 TreeOptions readSimulation(YamlReader& reader, const YAML::Node& root, Configuration& configuration) {
   static const ParamSchema schema = ParamFields<SimulationSection>::schema();
   const YAML::Node node = child(root, "simulation");
@@ -279,6 +289,12 @@ TreeOptions readSimulation(YamlReader& reader, const YAML::Node& root, Configura
   if (s.dt > s.duration)
     reader.error(child(node, "dt"), "simulation.dt", "/simulation", "", "key 'dt' is longer than the run; got " +
                  numberText(s.dt) + " s, expected at most duration = " + numberText(s.duration) + " s");
+  // More steps than a long long holds ran none at all (the count wrapped); far fewer already take days.
+  constexpr double kMaxSteps = 1e9;
+  if (s.duration / s.dt > kMaxSteps)
+    reader.error(child(node, stepsKey(reader, node)), "simulation." + stepsKey(reader, node), "/simulation", "",
+                 "duration / dt is " + numberText(s.duration / s.dt) + " steps (duration " + numberText(s.duration) +
+                     " s, dt " + numberText(s.dt) + " s); expected at most 1e+09 steps in one run");
   return section.tree;
 }
 
