@@ -7,6 +7,7 @@
 //
 // Before the first sample and after the last one the input is the first / last sample (or zero with
 // outside: zero). The whole file is read and checked when the experiment is built; a step is a cursor move.
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -16,6 +17,13 @@
 #include <rmpkit/plugin.hpp>
 
 namespace {
+
+/// The shortest text that reads back as x (0.1, not to_string's 0.100000, which shows 1e-7 and 2e-7 as equal).
+std::string shortest(double x) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof(text), x).ptr;
+  return std::string(text, end);
+}
 
 struct Cursor : rmpkit::Workspace {
   std::size_t index = 0;  // last sample with time <= t
@@ -75,8 +83,8 @@ class CsvReplay : public rmpkit::InputSource {
         throw rmpkit::ParameterError("file", file + ":" + std::to_string(number) + ": " + std::to_string(cells.size()) +
                                      " cells; expected " + std::to_string(dim_ + 1) + " (t and one per coordinate of H)");
       if (!times_.empty() && !(cells[0] + offset > times_.back()))
-        throw rmpkit::ParameterError("file", file + ":" + std::to_string(number) + ": time " + std::to_string(cells[0]) +
-                                     " does not increase; expected t > " + std::to_string(times_.back() - offset));
+        throw rmpkit::ParameterError("file", file + ":" + std::to_string(number) + ": time " + shortest(cells[0]) +
+                                     " does not increase; expected t > " + shortest(times_.back() - offset));
       times_.push_back(cells[0] + offset);
       values_.insert(values_.end(), cells.begin() + 1, cells.end());
     }

@@ -83,7 +83,10 @@ TEST_CASE("input/csv_replay names the line and cell of a bad recording", "[csv_r
   CHECK_THAT(errorOf("{file: " + columns + "}"),
              Catch::Contains(columns + ":2: 4 cells; expected 3 (t and one per coordinate of H)"));
   const std::string back = writeFile("rmpkit_replay_back.csv", "t,u1,u2\n0.5,1,2\n0.5,1,2\n");
-  CHECK_THAT(errorOf("{file: " + back + "}"), Catch::Contains(back + ":3: time 0.500000 does not increase"));
+  CHECK_THAT(errorOf("{file: " + back + "}"), Catch::Contains(back + ":3: time 0.5 does not increase; expected t > 0.5"));
+  const std::string close = writeFile("rmpkit_replay_close.csv", "t,u1,u2\n2e-7,1,2\n1e-7,1,2\n");  // not "0.000000"
+  CHECK_THAT(errorOf("{file: " + close + "}"),
+             Catch::Contains(close + ":3: time 1e-07 does not increase; expected t > 2e-07"));
   const std::string nan = writeFile("rmpkit_replay_nan.csv", "t,u1,u2\n0.5,nan,2\n");
   CHECK_THAT(errorOf("{file: " + nan + "}"), Catch::Contains(nan + ":2: cell 2 is not a finite number; got 'nan'"));
   const std::string empty = writeFile("rmpkit_replay_empty.csv", "t,u1,u2\n");
