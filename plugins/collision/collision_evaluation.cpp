@@ -10,6 +10,7 @@
 
 #include "collision_map.hpp"
 #include "fcl_distance.hpp"
+#include "support_distance.hpp"
 
 namespace rmpkit::collision {
 namespace {
@@ -84,6 +85,8 @@ void pairGeometry(const Scene& scene, const Pair& pair, CollisionWorkspace& ws, 
   PairGeometry& g = ws.geometry[index];
   if (pair.analytic) {
     distance(a.shape, pose_a, shape_b, pose_b, g);
+  } else if (bySupport(a.shape, shape_b)) {
+    supportDistance(supportShape(a.shape, pose_a), supportShape(shape_b, pose_b), g);
   } else {
     g.normal = ws.last_normal[index];
     const FclObject& fcl_b = pair.self ? *scene.bodies[pair.b].fcl : *scene.obstacles[pair.b].fcl;

@@ -1,4 +1,5 @@
 #include "geometry.hpp"
+#include "support_distance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -188,9 +189,17 @@ bool analytic(const Shape& a, const Shape& b) {
 }
 
 void distance(const Shape& a, const Pose& pose_a, const Shape& b, const Pose& pose_b, PairGeometry& out) {
-  if (a.sweptSphere() && b.sweptSphere()) sweptSweptDistance(a, pose_a, b, pose_b, out);
-  else if (a.sweptSphere()) sweptObstacleDistance(a, pose_a, b, pose_b, out);
-  else supportPlaneDistance(a, pose_a, pose_b, out);
+  if (a.sweptSphere() && b.sweptSphere()) {
+    sweptSweptDistance(a, pose_a, b, pose_b, out);
+  } else if (a.sweptSphere()) {
+    sweptObstacleDistance(a, pose_a, b, pose_b, out);
+    // A capsule's core inside a box: min over the core of D is the depth of its deepest point, not of the segment
+    // (a core through a thin plate reads the plate's half thickness); the support functions give the segment's.
+    if (a.kind == Shape::Kind::Capsule && b.kind == Shape::Kind::Box && out.distance + a.radius < 0.0)
+      supportDistance(supportShape(a, pose_a), supportShape(b, pose_b), out);
+  } else {
+    supportPlaneDistance(a, pose_a, pose_b, out);
+  }
 }
 
 namespace {

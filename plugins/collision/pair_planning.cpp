@@ -1,6 +1,7 @@
 // map/collision's pair planning: adjacency, allowed link pairs, the always-overlapping test over sampled
 // configurations, static bodies against static obstacles.
 #include "pair_planning.hpp"
+#include "support_distance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -108,6 +109,7 @@ std::vector<bool> alwaysOverlapping(const RobotModel& robot, const std::vector<B
       const Pose pose_a = shapePose(kinematics.linkPose(a.link), a.shape);
       const Pose pose_b = shapePose(kinematics.linkPose(b.link), b.shape);
       if (candidates[p].analytic) distance(a.shape, pose_a, b.shape, pose_b, g);
+      else if (bySupport(a.shape, b.shape)) supportDistance(supportShape(a.shape, pose_a), supportShape(b.shape, pose_b), g);
       else fclDistance(*fcl[candidates[p].a], pose_a, *fcl[candidates[p].b], pose_b, scratch, g);
       if (!(g.distance < 0.0)) always[p] = false, --left;
     }

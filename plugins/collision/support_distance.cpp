@@ -1,0 +1,307 @@
+// sd(A, B) = max over unit n of f(n), f(n) = min_{p∈A} n·p − max_{p∈B} n·p = −h_A(−n) − h_B(n), for apart and
+// overlapping convex A, B alike (apart: the separating-plane theorem; overlapping: a translation t separates them
+// only if t·n ≥ −f(n) for the plane's normal n, and −f(n) n does, so the depth is min_n −f(n)). With A and B as
+// Minkowski sums (SupportShape), f(n) = n·w − Σ_k |n·u_k| − Σ_j r_j |n × a_j| − r_ball on the unit sphere
+// (w = c_a − c_b; the segments, disks and balls of both shapes). f is smooth but on the great circles n ⊥ u_k (a
+// support that is a whole segment: a cylinder's side, a box's edge or face) and at n = ±a_j (a cylinder's cap), so
+// its maximum is at one of: a point where two circles cross or a disk axis (finitely many: each evaluated), a smooth
+// maximum along one circle (sampled, then Newton in the angle), or a smooth maximum off all circles (sampled, then
+// Newton on the sphere). Every candidate is a unit n, so f(candidate) ≤ sd, and the best of them is sd once the one
+// of the maximiser's kind is found.
+#include "support_distance.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+namespace rmpkit::collision {
+namespace {
+
+/// The pair's kinks: w, the segments and disks of both shapes (b's with their sign for the witness of b), r_ball.
+struct PairSupport {
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, 6> u;
+  std::array<int, 6> u_side{};  ///< 0: a segment of a, 1: of b
+  int segments = 0;
+  std::array<Eigen::Vector3d, 2> axis;
+  std::array<double, 2> radius{};
+  std::array<int, 2> axis_side{};
+  int disks = 0;
+  double ball = 0.0;
+};
+
+PairSupport pairSupport(const SupportShape& a, const SupportShape& b) {
+  PairSupport p;
+  p.w = a.centre - b.centre;
+  p.ball = a.ball + b.ball;
+  for (int side = 0; side < 2; ++side) {
+    const SupportShape& s = side == 0 ? a : b;
+    for (int k = 0; k < s.segments; ++k) p.u[p.segments] = s.segment[k], p.u_side[p.segments++] = side;
+    if (s.disk > 0.0) p.axis[p.disks] = s.disk_axis, p.radius[p.disks] = s.disk, p.axis_side[p.disks++] = side;
+  }
+  return p;
+}
+
+/// f(n) for unit n (m).
+double value(const PairSupport& p, const Eigen::Vector3d& n) {
+  double f = n.dot(p.w) - p.ball;
+  for (int k = 0; k < p.segments; ++k) f -= std::abs(n.dot(p.u[k]));
+  // |P n| = |n × a|, not √(1 − (n·a)²): near the axis the latter is the square root of a rounding error (1e-8).
+  for (int j = 0; j < p.disks; ++j) f -= p.radius[j] * n.cross(p.axis[j]).norm();
+  return f;
+}
+
+/// Euclidean gradient g and Hessian G of f's smooth piece at n with the signs of n·u_k (those of `at`) held, the
+/// segment `skip` left out (0 along its circle), for Newton steps on the sphere.
+void smoothPiece(const PairSupport& p, const Eigen::Vector3d& n, const Eigen::Vector3d& at, int skip,
+                 Eigen::Vector3d& g, Eigen::Matrix3d& G) {
+  g = p.w;
+  G.setZero();
+  for (int k = 0; k < p.segments; ++k)
+    if (k != skip) g -= (at.dot(p.u[k]) >= 0.0 ? 1.0 : -1.0) * p.u[k];
+  for (int j = 0; j < p.disks; ++j) {
+    const double x = n.dot(p.axis[j]), phi = n.cross(p.axis[j]).norm(), phi2 = phi * phi;
+    if (phi <= 1e-12) continue;  // on the disk's axis: a kink, not a smooth piece
+    g += p.radius[j] * x / phi * p.axis[j];
+    G += p.radius[j] / (phi2 * phi) * p.axis[j] * p.axis[j].transpose();
+  }
+}
+
+/// Two unit vectors spanning the plane ⊥ v (unit).
+void planeBasis(const Eigen::Vector3d& v, Eigen::Vector3d& e1, Eigen::Vector3d& e2) {
+  const Eigen::Vector3d other = std::abs(v.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  e1 = v.cross(other).normalized();
+  e2 = v.cross(e1);
+}
+
+/// Keeps n if f(n) beats the best so far.
+void consider(const PairSupport& p, const Eigen::Vector3d& n, double& best, Eigen::Vector3d& best_n) {
+  const double f = value(p, n);
+  if (f > best) best = f, best_n = n;
+}
+
+/// Newton's method on the circle n(θ) = cos θ e1 + sin θ e2 (⊥ segment `skip`) from θ; returns the best θ reached.
+double circleNewton(const PairSupport& p, int skip, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double theta) {
+  auto at = [&](double t) { return Eigen::Vector3d(std::cos(t) * e1 + std::sin(t) * e2); };
+  double f = value(p, at(theta));
+  for (int iteration = 0; iteration < 40; ++iteration) {
+    const Eigen::Vector3d n = at(theta), t = -std::sin(theta) * e1 + std::cos(theta) * e2;
+    Eigen::Vector3d g;
+    Eigen::Matrix3d G;
+    smoothPiece(p, n, n, skip, g, G);
+    const double d1 = g.dot(t), d2 = t.dot(G * t) - g.dot(n);
+    if (std::abs(d1) < 1e-15) break;
+    double step = d2 < -1e-12 ? -d1 / d2 : (d1 > 0 ? 0.05 : -0.05);
+    step = std::max(-0.3, std::min(0.3, step));
+    bool improved = false;
+    for (int halving = 0; halving < 30 && !improved; ++halving, step *= 0.5) {
+      const double candidate = value(p, at(theta + step));
+      if (candidate > f) f = candidate, theta += step, improved = true;
+    }
+    if (!improved) break;
+  }
+  return theta;
+}
+
+/// Newton's method on the sphere from n off every circle; returns the best n reached.
+Eigen::Vector3d sphereNewton(const PairSupport& p, Eigen::Vector3d n) {
+  double f = value(p, n);
+  for (int iteration = 0; iteration < 40; ++iteration) {
+    Eigen::Vector3d t1, t2, g;
+    Eigen::Matrix3d G;
+    planeBasis(n, t1, t2);
+    smoothPiece(p, n, n, -1, g, G);
+    const Eigen::Vector2d grad(g.dot(t1), g.dot(t2));
+    if (grad.norm() < 1e-15) break;
+    Eigen::Matrix2d hess;
+    hess << t1.dot(G * t1), t1.dot(G * t2), t2.dot(G * t1), t2.dot(G * t2);
+    hess -= g.dot(n) * Eigen::Matrix2d::Identity();
+    Eigen::Vector2d step = 0.05 * grad / grad.norm();
+    if (hess.determinant() > 1e-18 && hess.trace() < 0.0) step = -hess.inverse() * grad;
+    if (step.norm() > 0.3) step *= 0.3 / step.norm();
+    bool improved = false;
+    for (int halving = 0; halving < 30 && !improved; ++halving, step *= 0.5) {
+      const Eigen::Vector3d m = (n + step.x() * t1 + step.y() * t2).normalized();
+      const double candidate = value(p, m);
+      if (candidate > f) f = candidate, n = m, improved = true;
+    }
+    if (!improved) break;
+  }
+  return n;
+}
+
+/// A fixed spread of unit directions (a Fibonacci sphere), made once.
+const std::array<Eigen::Vector3d, 96>& sphereSamples() {
+  static const std::array<Eigen::Vector3d, 96> samples = [] {
+    std::array<Eigen::Vector3d, 96> s;
+    const double golden = M_PI * (3.0 - std::sqrt(5.0));
+    for (int i = 0; i < 96; ++i) {
+      const double z = 1.0 - (i + 0.5) * 2.0 / 96.0, rho = std::sqrt(1.0 - z * z);
+      s[static_cast<std::size_t>(i)] = Eigen::Vector3d(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
+    }
+    return s;
+  }();
+  return samples;
+}
+
+/// The unit n that maximises f (see the file comment).
+Eigen::Vector3d maximiser(const PairSupport& p) {
+  double best = -std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best_n = Eigen::Vector3d::UnitZ();
+  // Kinks: n ⊥ two segments, n along a disk's axis.
+  for (int k = 0; k < p.segments; ++k)
+    for (int l = k + 1; l < p.segments; ++l) {
+      const Eigen::Vector3d c = p.u[k].cross(p.u[l]);
+      if (c.norm() <= 1e-12 * p.u[k].norm() * p.u[l].norm()) continue;
+      consider(p, c.normalized(), best, best_n);
+      consider(p, -c.normalized(), best, best_n);
+    }
+  for (int j = 0; j < p.disks; ++j) consider(p, p.axis[j], best, best_n), consider(p, -p.axis[j], best, best_n);
+  // Along each circle n ⊥ u_k: the best of 48 angles, then Newton.
+  for (int k = 0; k < p.segments; ++k) {
+    if (p.u[k].norm() <= 0.0) continue;
+    Eigen::Vector3d e1, e2;
+    planeBasis(p.u[k].normalized(), e1, e2);
+    double theta = 0.0, top = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 48; ++i) {
+      const double t = 2.0 * M_PI * i / 48.0, f = value(p, std::cos(t) * e1 + std::sin(t) * e2);
+      if (f > top) top = f, theta = t;
+    }
+    theta = circleNewton(p, k, e1, e2, theta);
+    consider(p, std::cos(theta) * e1 + std::sin(theta) * e2, best, best_n);
+  }
+  // Off the circles: Newton from the two best samples and from the best so far.
+  const auto& samples = sphereSamples();
+  int first = 0, second = 1;
+  double f_first = -std::numeric_limits<double>::infinity(), f_second = f_first;
+  for (int i = 0; i < static_cast<int>(samples.size()); ++i) {
+    const double f = value(p, samples[static_cast<std::size_t>(i)]);
+    if (f > f_first) second = first, f_second = f_first, first = i, f_first = f;
+    else if (f > f_second) second = i, f_second = f;
+  }
+  const Eigen::Vector3d start_best = best_n;
+  for (const Eigen::Vector3d& start : {samples[static_cast<std::size_t>(first)], samples[static_cast<std::size_t>(second)], start_best})
+    consider(p, sphereNewton(p, start), best, best_n);
+  return best_n;
+}
+
+/// The support points p_a (of a, towards −n) and p_b (of b, towards n) with p_a − p_b along n: the points of a
+/// whole segment, edge, face or cap (where n·u_k or n × a vanishes) chosen by least squares on the part of
+/// p_a − p_b across n.
+/// |n·u|/|u| or |n × a| below this: the support is the whole segment or cap (n is a kink of f).
+constexpr double kFlat = 1e-7;
+
+/// n moved onto the kink it is within kFlat of (a disk's axis, a segment's circle), if f is no lower there.
+Eigen::Vector3d snapToKink(const PairSupport& p, Eigen::Vector3d n) {
+  for (int j = 0; j < p.disks; ++j) {
+    const Eigen::Vector3d axis = n.dot(p.axis[j]) >= 0.0 ? p.axis[j] : Eigen::Vector3d(-p.axis[j]);
+    if ((n - axis).norm() < kFlat && value(p, axis) >= value(p, n) - 1e-15) return axis;
+  }
+  for (int k = 0; k < p.segments; ++k) {
+    const double length = p.u[k].norm();
+    if (length <= 0.0 || std::abs(n.dot(p.u[k])) >= kFlat * length) continue;
+    const Eigen::Vector3d on = (n - n.dot(p.u[k]) / (length * length) * p.u[k]).normalized();
+    if (value(p, on) >= value(p, n) - 1e-15) n = on;
+  }
+  return n;
+}
+
+void supportPoints(const SupportShape& a, const SupportShape& b, const Eigen::Vector3d& n, Eigen::Vector3d& p_a,
+                   Eigen::Vector3d& p_b) {
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 10> free(3, 0);
+  int columns = 0;
+  Eigen::Matrix<double, 3, 10> direction;  // the free direction of each column, with its owner's sign
+  std::array<int, 10> owner{};
+  std::array<bool, 10> disk{};  // the first of a cap's two columns: its point stays within the disk
+  auto add = [&](const Eigen::Vector3d& v, int side, bool first_of_disk) {
+    direction.col(columns) = v;
+    owner[static_cast<std::size_t>(columns)] = side;
+    disk[static_cast<std::size_t>(columns)] = first_of_disk;
+    ++columns;
+  };
+  for (int side = 0; side < 2; ++side) {
+    const SupportShape& s = side == 0 ? a : b;
+    const Eigen::Vector3d m = side == 0 ? Eigen::Vector3d(-n) : n;  // the direction of this shape's support
+    Eigen::Vector3d& p = side == 0 ? p_a : p_b;
+    p = s.centre + s.ball * m;
+    for (int k = 0; k < s.segments; ++k) {
+      const double x = m.dot(s.segment[k]);
+      if (std::abs(x) <= kFlat * s.segment[k].norm()) add(s.segment[k], side, false);
+      else p += (x > 0 ? 1.0 : -1.0) * s.segment[k];
+    }
+    if (s.disk > 0.0) {
+      const Eigen::Vector3d radial = m - m.dot(s.disk_axis) * s.disk_axis;
+      if (radial.norm() > kFlat) {
+        p += s.disk * radial.normalized();
+      } else {
+        Eigen::Vector3d e1, e2;
+        planeBasis(s.disk_axis, e1, e2);
+        add(s.disk * e1, side, true);
+        add(s.disk * e2, side, false);
+      }
+    }
+  }
+  if (columns == 0) return;
+  const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - n * n.transpose();
+  free.resize(3, columns);
+  for (int c = 0; c < columns; ++c)
+    free.col(c) = (owner[static_cast<std::size_t>(c)] == 0 ? 1.0 : -1.0) * (across * direction.col(c));
+  const Eigen::Vector3d residual = -(across * (p_a - p_b));
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 10, 10>;
+  Small normal = free.transpose() * free;
+  normal.diagonal().array() += 1e-14 * normal.diagonal().maxCoeff() + 1e-300;  // parallel free directions: the shortest x
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 10, 1> x = normal.ldlt().solve(free.transpose() * residual);
+  for (int c = 0; c + 1 < columns; ++c)
+    if (disk[static_cast<std::size_t>(c)] && x.segment<2>(c).norm() > 1.0) x.segment<2>(c).normalize();
+  for (int c = 0; c < columns; ++c) {
+    const double step = std::max(-1.0, std::min(1.0, x[c]));  // stays on the segment, edge, face or cap
+    (owner[static_cast<std::size_t>(c)] == 0 ? p_a : p_b) += step * direction.col(c);
+  }
+}
+
+}  // namespace
+
+bool hasSupportShape(Shape::Kind kind) {
+  return kind == Shape::Kind::Sphere || kind == Shape::Kind::Capsule || kind == Shape::Kind::Cylinder ||
+         kind == Shape::Kind::Box;
+}
+
+SupportShape supportShape(const Shape& shape, const Pose& pose) {
+  SupportShape s;
+  s.centre = pose.t;
+  switch (shape.kind) {
+    case Shape::Kind::Sphere: s.ball = shape.radius; break;
+    case Shape::Kind::Capsule:
+      s.segment[s.segments++] = shape.half_length * pose.R.col(2);
+      s.ball = shape.radius;
+      break;
+    case Shape::Kind::Cylinder:
+      s.segment[s.segments++] = shape.half_length * pose.R.col(2);
+      s.disk = shape.radius;
+      s.disk_axis = pose.R.col(2);
+      break;
+    case Shape::Kind::Box:
+      for (int k = 0; k < 3; ++k) s.segment[s.segments++] = shape.half_size[k] * pose.R.col(k);
+      break;
+    default: break;
+  }
+  return s;
+}
+
+void supportDistance(const SupportShape& a, const SupportShape& b, PairGeometry& out) {
+  const PairSupport p = pairSupport(a, b);
+  const Eigen::Vector3d n = snapToKink(p, maximiser(p));
+  out.distance = value(p, n);
+  out.normal = n;
+  supportPoints(a, b, n, out.witness_a, out.witness_b);
+  out.c_a = out.witness_a;
+  out.c_b = out.witness_b;
+  out.H.setZero();
+  out.free_count = 0;
+  out.exact = false;
+}
+
+}  // namespace rmpkit::collision

@@ -1,0 +1,43 @@
+// The signed distance of two convex primitives (sphere, capsule, cylinder, box) from their support functions, exact
+// apart and overlapping, without FCL: sd(A, B) = max over unit n of (min_{p∈A} n·p − max_{p∈B} n·p).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "geometry.hpp"
+
+namespace rmpkit::collision {
+
+/// A primitive in the world as a Minkowski sum: centre c, up to three segments [−u_k, u_k], a ball and a flat disk
+/// (normal axis a); support function h(m) = m·c + Σ_k |m·u_k| + r_ball |m| + r_disk |m − (m·a) a| (m).
+struct SupportShape {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();                 ///< c (m)
+  Eigen::Vector3d segment[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< u_k (m)
+  int segments = 0;                                                 ///< how many u_k
+  double ball = 0.0;                                                ///< r_ball (m)
+  double disk = 0.0;                                                ///< r_disk (m), 0: no disk
+  Eigen::Vector3d disk_axis = Eigen::Vector3d::UnitZ();             ///< a (unit)
+};
+
+/// Whether a shape of this kind has a SupportShape: sphere, capsule, cylinder or box.
+bool hasSupportShape(Shape::Kind kind);
+
+
+/// Whether a pair that is not analytic(a, b) goes to supportDistance (both shapes primitives: hasSupportShape) rather
+/// than to FCL (a mesh or a hull).
+inline bool bySupport(const Shape& a, const Shape& b) {
+  return hasSupportShape(a.kind) && hasSupportShape(b.kind) && !analytic(a, b);
+}
+
+/// The shape (sphere: ball; capsule: axis segment and ball; cylinder: axis segment and disk; box: three edge
+/// half-vectors) at the world pose of its shape frame.
+SupportShape supportShape(const Shape& shape, const Pose& pose);
+
+/// sd(a, b) (m, negative when they overlap) = max over unit n of f(n) = n·(c_a − c_b) − Σ|n·u_k| − Σ r_disk |P n| −
+/// r_ball (the segments, disks and balls of both): found among the kinks of f (n ⊥ two segments, n along a disk's
+/// axis), its maxima along each kink circle (n ⊥ one segment) and its smooth maxima, by sampling and Newton's method
+/// on the sphere to |∇f| < 1e-13 m. Fills distance, normal n (from b to a), and the support points p_a, p_b with
+/// p_a − p_b = d n as witnesses and Jacobian points; H zero, not exact (fixed-witness J̇ẏ). No allocation.
+void supportDistance(const SupportShape& a, const SupportShape& b, PairGeometry& out);
+
+}  // namespace rmpkit::collision
