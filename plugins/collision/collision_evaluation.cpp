@@ -118,10 +118,30 @@ void checkPairs(const Scene& scene, double radius, bool culling, CollisionWorksp
   }
 }
 
+/// slidingTerm for up to four parameters, some of them curved (a cylinder's rim): G_σσ,kl = δ_kᵀ H δ_l + δ_kl
+/// free_curvature[k] (indefinite where the pair overlaps), solved by full-pivot LU; 0 where G is (nearly) singular.
+double curvedSlidingTerm(const PairGeometry& g, const Eigen::Vector3d& w, const Eigen::Vector3d& omega_a,
+                         const Eigen::Vector3d& omega_b) {
+  // Fixed 4 x 4 (unused rows: identity, zero right-hand side): Eigen's decompositions of it allocate nothing.
+  Eigen::Matrix4d G = Eigen::Matrix4d::Identity();
+  Eigen::Vector4d gst = Eigen::Vector4d::Zero();
+  for (int k = 0; k < g.free_count; ++k) {
+    const Eigen::Vector3d edot = (g.free_side[k] == 0 ? omega_a : omega_b).cross(g.free[k]);
+    gst[k] = g.free[k].dot(g.H * w) + g.normal.dot(edot);
+    for (int l = 0; l < g.free_count; ++l) G(k, l) = g.free[k].dot(g.H * g.free[l]) + (k == l ? g.free_curvature[k] : 0.0);
+  }
+  const Eigen::FullPivLU<Eigen::Matrix4d> lu(G);
+  if (lu.rank() < 4 || lu.rcond() < 1e-12) return 0.0;
+  const Eigen::Vector4d solution = lu.solve(gst);
+  return gst.dot(solution);
+}
+
 /// The part of d̈ that the closest-point parameters σ sliding inside their segments take off: g_σᵀ G_σσ⁻¹ g_σ (m/s²),
 /// G_σσ,kl = δ_kᵀ H δ_l, g_σ,k = δ_kᵀ H w + nᵀ (ω × δ_k); 0 where G is (nearly) singular.
 double slidingTerm(const PairGeometry& g, const Eigen::Vector3d& w, const Eigen::Vector3d& omega_a,
                    const Eigen::Vector3d& omega_b) {
+  if (g.free_count > 2 || g.free_curvature[0] != 0.0 || g.free_curvature[1] != 0.0)
+    return curvedSlidingTerm(g, w, omega_a, omega_b);
   Eigen::Matrix2d G = Eigen::Matrix2d::Identity();
   Eigen::Vector2d gst = Eigen::Vector2d::Zero();
   for (int k = 0; k < g.free_count; ++k) {

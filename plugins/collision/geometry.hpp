@@ -44,7 +44,8 @@ void computeBound(Shape& shape);
 /// d = signed distance (m, negative when they overlap); n = ∂d/∂c_a (unit, from B towards A). c_a and c_b are the
 /// points whose motion defines the Jacobian: J = nᵀ (J(c_a) − J(c_b)). For exact pairs, H is the Hessian of
 /// the distance in the relative position c_a − c_b (1/m), and free[k] the derivatives ∂(c_a − c_b)/∂σ_k of the
-/// relative position along the closest-point parameters σ that are interior (on side free_side[k]: 0 = A, 1 = B).
+/// relative position along the closest-point parameters σ that are interior (on side free_side[k]: 0 = A, 1 = B),
+/// with free_curvature[k] their second derivative along n.
 struct PairGeometry {
   double distance = 0.0;                                  ///< m
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();      ///< unit, from B to A
@@ -53,9 +54,12 @@ struct PairGeometry {
   Eigen::Vector3d witness_a = Eigen::Vector3d::Zero();    ///< nearest point on A's surface (m)
   Eigen::Vector3d witness_b = Eigen::Vector3d::Zero();    ///< nearest point on B's surface (m)
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();            ///< 1/m; zero where unknown (FCL pairs)
-  int free_count = 0;                                     ///< interior closest-point parameters (0..2)
-  Eigen::Vector3d free[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< m per unit parameter
-  int free_side[2] = {0, 0};                              ///< 0: a segment of A, 1: a segment of B
+  int free_count = 0;                                     ///< interior closest-point parameters (0..4)
+  Eigen::Vector3d free[4] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                             Eigen::Vector3d::Zero()};    ///< m per unit parameter
+  int free_side[4] = {0, 0, 0, 0};                        ///< 0: a parameter of A, 1: of B
+  /// nᵀ ∂²(c_a − c_b)/∂σ_k² (m per unit parameter²): r |n × a| for the angle along a cylinder's rim, else 0.
+  double free_curvature[4] = {0.0, 0.0, 0.0, 0.0};
   bool exact = false;                                     ///< J̇ẏ from these terms is exact (not the fixed-witness one)
 };
 

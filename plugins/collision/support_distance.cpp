@@ -83,6 +83,10 @@ void consider(const PairSupport& p, const Eigen::Vector3d& n, double& best, Eige
   if (f > best) best = f, best_n = n;
 }
 
+/// Below this step (rad) Newton's method goes on without asking f to grow: near a maximum f changes by its rounding
+/// alone (1e-17 m) over 1e-8 rad, so a test on f would stop n there, and J with it (its FD curvature by 1e-4).
+constexpr double kPolish = 1e-6;
+
 /// Newton's method on the circle n(θ) = cos θ e1 + sin θ e2 (⊥ segment `skip`) from θ; returns the best θ reached.
 double circleNewton(const PairSupport& p, int skip, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double theta) {
   auto at = [&](double t) { return Eigen::Vector3d(std::cos(t) * e1 + std::sin(t) * e2); };
@@ -96,6 +100,14 @@ double circleNewton(const PairSupport& p, int skip, const Eigen::Vector3d& e1, c
     if (std::abs(d1) < 1e-15) break;
     double step = d2 < -1e-12 ? -d1 / d2 : (d1 > 0 ? 0.05 : -0.05);
     step = std::max(-0.3, std::min(0.3, step));
+    if (d2 < -1e-12 && std::abs(step) < kPolish) {
+      // Within 1e-6 rad f changes by its rounding only (quadratic at the maximum): Newton's step decides.
+      const double candidate = value(p, at(theta + step));
+      if (candidate < f - 1e-14) break;
+      f = candidate, theta += step;
+      if (std::abs(step) < 1e-16) break;
+      continue;
+    }
     bool improved = false;
     for (int halving = 0; halving < 30 && !improved; ++halving, step *= 0.5) {
       const double candidate = value(p, at(theta + step));
@@ -122,6 +134,14 @@ Eigen::Vector3d sphereNewton(const PairSupport& p, Eigen::Vector3d n) {
     Eigen::Vector2d step = 0.05 * grad / grad.norm();
     if (hess.determinant() > 1e-18 && hess.trace() < 0.0) step = -hess.inverse() * grad;
     if (step.norm() > 0.3) step *= 0.3 / step.norm();
+    if (hess.determinant() > 1e-18 && hess.trace() < 0.0 && step.norm() < kPolish) {
+      const Eigen::Vector3d m = (n + step.x() * t1 + step.y() * t2).normalized();
+      const double candidate = value(p, m);
+      if (candidate < f - 1e-14) break;
+      f = candidate, n = m;
+      if (step.norm() < 1e-16) break;
+      continue;
+    }
     bool improved = false;
     for (int halving = 0; halving < 30 && !improved; ++halving, step *= 0.5) {
       const Eigen::Vector3d m = (n + step.x() * t1 + step.y() * t2).normalized();
@@ -188,9 +208,6 @@ Eigen::Vector3d maximiser(const PairSupport& p) {
   return best_n;
 }
 
-/// The support points p_a (of a, towards −n) and p_b (of b, towards n) with p_a − p_b along n: the points of a
-/// whole segment, edge, face or cap (where n·u_k or n × a vanishes) chosen by least squares on the part of
-/// p_a − p_b across n.
 /// |n·u|/|u| or |n × a| below this: the support is the whole segment or cap (n is a kink of f).
 constexpr double kFlat = 1e-7;
 
@@ -209,11 +226,16 @@ Eigen::Vector3d snapToKink(const PairSupport& p, Eigen::Vector3d n) {
   return n;
 }
 
-void supportPoints(const SupportShape& a, const SupportShape& b, const Eigen::Vector3d& n, Eigen::Vector3d& p_a,
-                   Eigen::Vector3d& p_b) {
+/// The support points of a (towards −n) and b (towards n) as their cores (balls left out: a ball's support does not
+/// turn with its body) and as surface witnesses, with p_a − p_b = d n: the points of a whole segment, edge, face or
+/// cap (where n·u_k or n × a vanishes) chosen by least squares on the part of p_a − p_b across n. Into out: c_a,
+/// c_b (cores), witness_a, witness_b, and the parameters that slide with the pair (free: a segment's σ u_k, a cap's
+/// two in-plane directions, a rim's angle with its curvature r |n × a|); exact false where a free parameter is at its
+/// bound or more than four slide (degenerate contacts: parallel faces).
+void supportPoints(const SupportShape& a, const SupportShape& b, const Eigen::Vector3d& n, PairGeometry& out) {
   Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 10> free(3, 0);
   int columns = 0;
-  Eigen::Matrix<double, 3, 10> direction;  // the free direction of each column, with its owner's sign
+  Eigen::Matrix<double, 3, 10> direction;  // the free direction of each column (m per unit parameter)
   std::array<int, 10> owner{};
   std::array<bool, 10> disk{};  // the first of a cap's two columns: its point stays within the disk
   auto add = [&](const Eigen::Vector3d& v, int side, bool first_of_disk) {
@@ -222,20 +244,34 @@ void supportPoints(const SupportShape& a, const SupportShape& b, const Eigen::Ve
     disk[static_cast<std::size_t>(columns)] = first_of_disk;
     ++columns;
   };
+  out.free_count = 0;
+  out.exact = true;
+  auto slide = [&](const Eigen::Vector3d& delta, int side, double curvature) {
+    if (out.free_count == 4) {
+      out.exact = false;
+      return;
+    }
+    out.free[out.free_count] = (side == 0 ? 1.0 : -1.0) * delta;
+    out.free_side[out.free_count] = side;
+    out.free_curvature[out.free_count++] = curvature;
+  };
   for (int side = 0; side < 2; ++side) {
     const SupportShape& s = side == 0 ? a : b;
     const Eigen::Vector3d m = side == 0 ? Eigen::Vector3d(-n) : n;  // the direction of this shape's support
-    Eigen::Vector3d& p = side == 0 ? p_a : p_b;
-    p = s.centre + s.ball * m;
+    Eigen::Vector3d& core = side == 0 ? out.c_a : out.c_b;
+    core = s.centre;
     for (int k = 0; k < s.segments; ++k) {
       const double x = m.dot(s.segment[k]);
       if (std::abs(x) <= kFlat * s.segment[k].norm()) add(s.segment[k], side, false);
-      else p += (x > 0 ? 1.0 : -1.0) * s.segment[k];
+      else core += (x > 0 ? 1.0 : -1.0) * s.segment[k];
     }
     if (s.disk > 0.0) {
       const Eigen::Vector3d radial = m - m.dot(s.disk_axis) * s.disk_axis;
       if (radial.norm() > kFlat) {
-        p += s.disk * radial.normalized();
+        const Eigen::Vector3d outward = radial.normalized();
+        core += s.disk * outward;
+        // The rim point at angle φ: ∂/∂φ = r (a × ρ̂), and n·∂²/∂φ² of the pair's relative core = r |n × a|.
+        slide(s.disk * s.disk_axis.cross(outward), side, s.disk * radial.norm());
       } else {
         Eigen::Vector3d e1, e2;
         planeBasis(s.disk_axis, e1, e2);
@@ -244,22 +280,27 @@ void supportPoints(const SupportShape& a, const SupportShape& b, const Eigen::Ve
       }
     }
   }
-  if (columns == 0) return;
-  const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - n * n.transpose();
-  free.resize(3, columns);
-  for (int c = 0; c < columns; ++c)
-    free.col(c) = (owner[static_cast<std::size_t>(c)] == 0 ? 1.0 : -1.0) * (across * direction.col(c));
-  const Eigen::Vector3d residual = -(across * (p_a - p_b));
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 10, 10>;
-  Small normal = free.transpose() * free;
-  normal.diagonal().array() += 1e-14 * normal.diagonal().maxCoeff() + 1e-300;  // parallel free directions: the shortest x
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 10, 1> x = normal.ldlt().solve(free.transpose() * residual);
-  for (int c = 0; c + 1 < columns; ++c)
-    if (disk[static_cast<std::size_t>(c)] && x.segment<2>(c).norm() > 1.0) x.segment<2>(c).normalize();
-  for (int c = 0; c < columns; ++c) {
-    const double step = std::max(-1.0, std::min(1.0, x[c]));  // stays on the segment, edge, face or cap
-    (owner[static_cast<std::size_t>(c)] == 0 ? p_a : p_b) += step * direction.col(c);
+  if (columns > 0) {
+    const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - n * n.transpose();
+    free.resize(3, columns);
+    for (int c = 0; c < columns; ++c)
+      free.col(c) = (owner[static_cast<std::size_t>(c)] == 0 ? 1.0 : -1.0) * (across * direction.col(c));
+    const Eigen::Vector3d residual = -(across * (out.c_a - out.c_b));
+    using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 10, 10>;
+    Small normal = free.transpose() * free;
+    normal.diagonal().array() += 1e-14 * normal.diagonal().maxCoeff() + 1e-300;  // parallel free directions: the shortest x
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 10, 1> x = normal.ldlt().solve(free.transpose() * residual);
+    for (int c = 0; c + 1 < columns; ++c)
+      if (disk[static_cast<std::size_t>(c)] && x.segment<2>(c).norm() > 1.0) x.segment<2>(c).normalize(), out.exact = false;
+    for (int c = 0; c < columns; ++c) {
+      const double step = std::max(-1.0, std::min(1.0, x[c]));  // stays on the segment, edge, face or cap
+      if (step != x[c]) out.exact = false;
+      (owner[static_cast<std::size_t>(c)] == 0 ? out.c_a : out.c_b) += step * direction.col(c);
+      slide(direction.col(c), owner[static_cast<std::size_t>(c)], 0.0);
+    }
   }
+  out.witness_a = out.c_a - a.ball * n;
+  out.witness_b = out.c_b + b.ball * n;
 }
 
 }  // namespace
@@ -296,12 +337,17 @@ void supportDistance(const SupportShape& a, const SupportShape& b, PairGeometry&
   const Eigen::Vector3d n = snapToKink(p, maximiser(p));
   out.distance = value(p, n);
   out.normal = n;
-  supportPoints(a, b, n, out.witness_a, out.witness_b);
-  out.c_a = out.witness_a;
-  out.c_b = out.witness_b;
-  out.H.setZero();
-  out.free_count = 0;
-  out.exact = false;
+  supportPoints(a, b, n, out);
+  // F(n, σ) = n·(c_a(σ) − c_b(σ)) − r_ball is stationary at the answer; on the sphere its n-block is −ρ I with
+  // ρ = n·(c_a − c_b), which eliminated gives H = (I − nnᵀ)/ρ (negative where the cores overlap).
+  const double rho = n.dot(out.c_a - out.c_b);
+  if (std::abs(rho) > 1e-9) {
+    out.H = (Eigen::Matrix3d::Identity() - n * n.transpose()) / rho;
+  } else {
+    out.H.setZero();
+    out.exact = false;
+  }
+  if (!out.exact) out.free_count = 0;
 }
 
 }  // namespace rmpkit::collision

@@ -36,8 +36,10 @@ SupportShape supportShape(const Shape& shape, const Pose& pose);
 /// sd(a, b) (m, negative when they overlap) = max over unit n of f(n) = n·(c_a − c_b) − Σ|n·u_k| − Σ r_disk |P n| −
 /// r_ball (the segments, disks and balls of both): found among the kinks of f (n ⊥ two segments, n along a disk's
 /// axis), its maxima along each kink circle (n ⊥ one segment) and its smooth maxima, by sampling and Newton's method
-/// on the sphere to |∇f| < 1e-13 m. Fills distance, normal n (from b to a), and the support points p_a, p_b with
-/// p_a − p_b = d n as witnesses and Jacobian points; H zero, not exact (fixed-witness J̇ẏ). No allocation.
+/// on the sphere to |∇f| < 1e-15 m. Fills distance, normal n (from b to a), the support points p_a, p_b with
+/// p_a − p_b = d n as witnesses, their cores (balls left out) as c_a, c_b, and the second-order terms of the
+/// stationary F(n, σ) = n·(c_a(σ) − c_b(σ)): H = (I − nnᵀ)/ρ, ρ = n·(c_a − c_b), and the sliding parameters σ
+/// (segments, caps, rims) with their curvature; exact unless the contact is degenerate. No allocation.
 void supportDistance(const SupportShape& a, const SupportShape& b, PairGeometry& out);
 
 }  // namespace rmpkit::collision

@@ -11,6 +11,7 @@
 #include "rmpkit/kinematics.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/task_map_check.hpp"
+#include "support_distance.hpp"
 #include "test_helpers.hpp"
 
 using namespace rmpkit;
@@ -75,18 +76,22 @@ TEST_CASE("map/collision J and J̇ẏ against finite differences for every kind 
       }
       const Built built = buildMap(robot, world, "{influence_radius: 1.0, self_collision: false, cylinders: cylinder}");
       REQUIRE(built.map->pairs().size() == 1);
-      const bool exact = built.map->pairs()[0].analytic && shape != CollisionBody::Shape::Cylinder;
-      const double step = built.map->pairs()[0].analytic ? 1e-6 : 1e-4;
+      const Shape& body_shape = built.map->bodies()[0].shape;
+      const Shape& obstacle_shape = built.map->obstacles()[0].shape;
+      const bool by_support = bySupport(body_shape, obstacle_shape);
+      const bool exact = (built.map->pairs()[0].analytic && shape != CollisionBody::Shape::Cylinder) || by_support;
+      const double step = built.map->pairs()[0].analytic || by_support ? 1e-6 : 1e-4;
       for (int trial = 0; trial < 5; ++trial) {
         Eigen::VectorXd q = readyPose();
         for (int i = 0; i < 7; ++i) q[i] += std::uniform_real_distribution<double>(-0.03, 0.03)(rng);
         const Eigen::VectorXd v = test::randomVelocity(*robot, rng, 0.5);
         const auto result = test::checkMapOnRobot(*built.map, *robot, q, v, step);
-        INFO(collisionShapeName(shape) << " vs " << type << (built.map->pairs()[0].analytic ? " (exact)" : " (FCL)") << ": "
-                                       << result.describe());
+        INFO(collisionShapeName(shape) << " vs " << type
+                                       << (built.map->pairs()[0].analytic ? " (exact)" : by_support ? " (support)" : " (FCL)")
+                                       << ": " << result.describe());
         CHECK(result.evaluated);
         CHECK(result.velocity_error < 1e-12);
-        CHECK(result.jacobian_error < (built.map->pairs()[0].analytic ? 1e-6 : 2e-3));
+        CHECK(result.jacobian_error < (built.map->pairs()[0].analytic || by_support ? 1e-6 : 2e-3));
         if (exact) CHECK(result.curvature_error < 1e-5);
       }
     }
@@ -122,6 +127,33 @@ TEST_CASE("map/collision self-collision pairs of the Panda against finite differ
   bool skipped = false;
   for (const auto& line : built.map->describe()) skipped = skipped || line.find("always overlapping") != std::string::npos;
   CHECK(skipped);
+}
+
+TEST_CASE("map/collision with URDF cylinders kept: J and J̇ẏ of the Panda's self pairs against finite differences", "[collision]") {
+  // The conformance battery's states (seed 82, velocities up to 1.5): with FCL's GJK and EPA the J error was up
+  // to 1 (EPA's depth of overlapping cylinders jumps between neighbouring configurations; GJK's witnesses of
+  // cylinders apart are 1e-5 off) and J̇ẏ the fixed-witness value (error up to 3). Their pairs now go by the
+  // support functions, exact apart and overlapping, with their second-order terms.
+  const auto robot = test::loadRobot("panda/panda.urdf");
+  const Built built = buildMap(robot, World{}, "{influence_radius: 0.4, cylinders: cylinder}");
+  int support_pairs = 0;
+  for (const auto& pair : built.map->pairs()) support_pairs += pair.analytic ? 0 : 1;
+  CHECK(support_pairs > 20);
+  std::mt19937 rng(82);
+  int overlapping_rows = 0;
+  const int trials = test::sampleCount(30, 10);
+  for (int trial = 0; trial < trials; ++trial) {
+    const Eigen::VectorXd q = test::randomConfiguration(*robot, rng);
+    const Eigen::VectorXd v = test::randomVelocity(*robot, rng, 1.5);
+    const auto result = test::checkMapOnRobot(*built.map, *robot, q, v);
+    INFO("trial " << trial << ": " << result.describe());
+    CHECK(result.jacobian_error < 1e-6);
+    CHECK(result.curvature_error < 1e-6);
+    CHECK(result.velocity_error < 1e-12);
+    const auto rows = test::evaluateMapOnRobot(*built.map, *robot, q, v);
+    for (Eigen::Index k = 0; k < rows.x.size(); ++k) overlapping_rows += rows.x[k] < 0.0 ? 1 : 0;
+  }
+  CHECK(overlapping_rows > trials);  // overlapping cylinder pairs are among the rows checked
 }
 
 TEST_CASE("map/collision on a moving obstacle: ẋ and J̇ẏ include the obstacle's own motion", "[collision]") {
