@@ -14,6 +14,7 @@
 // boxBox2, or GJK then an EPA kept in FclScratch) into a contact vector reserved in FclScratch.
 // fclDistanceReference keeps the top-level calls, for the tests that compare the two.
 #include "fcl_distance.hpp"
+#include "support_distance.hpp"
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
@@ -57,7 +58,9 @@ struct FclObject::Impl {
   fcl::OBBRSSd local_bv;  ///< a primitive's bounding volume in its own frame (what FCL fits in the world frame)
   std::shared_ptr<fcl::Sphered> centre;  ///< a sphere's centre (radius 0), for its distance to a mesh
   fcl::OBBRSSd centre_bv;                ///< the centre's bounding volume in its own frame
-  double radius = 0.0;                   ///< a sphere's radius (m)
+  double radius = 0.0;                   ///< a sphere's or capsule's radius (m)
+  double half_length = 0.0;              ///< a capsule's half length (m)
+  bool capsule = false;                  ///< a capsule: against a hull it goes by its core (capsuleHullDistance)
 };
 
 struct FclScratch::Impl {
@@ -124,6 +127,11 @@ FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
     case Shape::Kind::Cylinder: fcl::computeBV(static_cast<const fcl::Cylinderd&>(*impl_->geometry), identity, impl_->local_bv); break;
     case Shape::Kind::Box: fcl::computeBV(static_cast<const fcl::Boxd&>(*impl_->geometry), identity, impl_->local_bv); break;
     default: break;
+  }
+  if (shape.kind == Shape::Kind::Capsule) {
+    impl_->capsule = true;
+    impl_->radius = shape.radius;
+    impl_->half_length = shape.half_length;
   }
   if (shape.kind == Shape::Kind::Sphere) {
     impl_->centre = std::make_shared<fcl::Sphered>(0.0);
@@ -386,6 +394,26 @@ void sphereSolidDistance(const FclObject& solid, const Pose& pose_solid, const F
   out.witness_b = out.c_b = solid_is_a ? on_sphere : surface;
 }
 
+/// A capsule against a hull (capsule_is_a: the capsule is a) by its core, sd(S ⊕ B_r, X) = sd(S, X) − r, with the
+/// segment's exact distance (segmentHullDistance), not FCL: its GJK/EPA read capsule depths that are wrong (issue
+/// #21: 0.086 m for 0.05 m into a box face), and even its GJK distance of the core (a radius-0 capsule) to a Convex
+/// was up to 6e-4 m off. Jacobian points on the core and the hull.
+void capsuleHullDistance(const FclObject::Impl& capsule, const Pose& pose_capsule, const FclObject::Impl& hull,
+                         const Pose& pose_hull, bool capsule_is_a, PairGeometry& out) {
+  const Eigen::Vector3d axis = capsule.half_length * pose_capsule.R.col(2);
+  PairGeometry g;  // the core as a, the hull as b
+  g.normal = capsule_is_a ? out.normal : Eigen::Vector3d(-out.normal);
+  segmentHullDistance(pose_capsule.t - axis, pose_capsule.t + axis, *hull.hull, pose_hull, g);
+  out = g;
+  out.distance = g.distance - capsule.radius;
+  out.witness_a = g.c_a - capsule.radius * g.normal;
+  if (!capsule_is_a) {
+    std::swap(out.c_a, out.c_b);
+    std::swap(out.witness_a, out.witness_b);
+    out.normal = -g.normal;
+  }
+}
+
 /// A point inside a closed mesh that a primitive (or hull) whose inner point is `probe` (world) does not cut: the
 /// primitive is wholly inside. False for an open mesh or without one.
 bool whollyInside(const FclObject::Impl& mesh, const Pose& pose_mesh, const Eigen::Vector3d& probe) {
@@ -406,6 +434,14 @@ bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pos
   }
   if (b.impl().kind == Shape::Kind::Sphere && !b.impl().hull && solid(a)) {
     sphereSolidDistance(a, pose_a, b, pose_b, true, s, reference, out);
+    return true;
+  }
+  if (a.impl().capsule && b.impl().hull) {
+    capsuleHullDistance(a.impl(), pose_a, b.impl(), pose_b, true, out);
+    return true;
+  }
+  if (b.impl().capsule && a.impl().hull) {
+    capsuleHullDistance(b.impl(), pose_b, a.impl(), pose_a, false, out);
     return true;
   }
   const bool mesh = a.impl().is_mesh || b.impl().is_mesh;

@@ -350,4 +350,101 @@ void supportDistance(const SupportShape& a, const SupportShape& b, PairGeometry&
   if (!out.exact) out.free_count = 0;
 }
 
+namespace {
+/// The segment [q0, q1] apart from the hull (both in its frame): the least distance to the surface's triangles, each
+/// at one of its edges (closest points of two segments) or, for an end of the segment above the triangle, at the
+/// end's foot on it; exact. Fills out in the world (pose) as segmentHullDistance does.
+void segmentHullApart(const Eigen::Vector3d& q0, const Eigen::Vector3d& q1, const ConvexHull& hull, const Pose& pose,
+                      PairGeometry& out) {
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d a_local = q0, b_local = q0;
+  auto consider = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const double d = (a - b).norm();
+    if (d < best) best = d, a_local = a, b_local = b;
+  };
+  for (std::size_t f = 0; f < hull.triangles.size(); ++f) {
+    const auto& t = hull.triangles[f];
+    const Eigen::Vector3d* v[3] = {&hull.vertices[static_cast<std::size_t>(t[0])], &hull.vertices[static_cast<std::size_t>(t[1])],
+                                   &hull.vertices[static_cast<std::size_t>(t[2])]};
+    for (int k = 0; k < 3; ++k) {
+      double s = 0.0, u = 0.0;
+      const Eigen::Vector3d& e0 = *v[k];
+      const Eigen::Vector3d& e1 = *v[(k + 1) % 3];
+      closestSegmentParameters(q0, q1, e0, e1, s, u);
+      consider(q0 + s * (q1 - q0), e0 + u * (e1 - e0));
+    }
+    const Eigen::Vector3d n = hull.planes[f].head<3>();
+    for (const Eigen::Vector3d* q : {&q0, &q1}) {
+      const Eigen::Vector3d foot = *q - n.dot(*q - *v[0]) * n;
+      bool inside = true;  // the foot within the triangle: on the inner side of its three edges
+      for (int k = 0; k < 3 && inside; ++k) inside = n.dot((*v[(k + 1) % 3] - *v[k]).cross(foot - *v[k])) >= 0.0;
+      if (inside) consider(*q, foot);
+    }
+  }
+  out.distance = best;
+  if (best > 1e-12) out.normal = pose.R * (a_local - b_local) / best;
+  out.c_a = out.witness_a = pose.transformPoint(a_local);
+  out.c_b = out.witness_b = pose.transformPoint(b_local);
+  out.H.setZero();
+  out.free_count = 0;
+  out.exact = false;
+}
+
+/// max_v n·v over the hull's vertices (hull frame, m).
+double hullSupport(const ConvexHull& hull, const Eigen::Vector3d& n) {
+  double h = -std::numeric_limits<double>::infinity();
+  for (const auto& v : hull.vertices) h = std::max(h, n.dot(v));
+  return h;
+}
+}  // namespace
+
+void segmentHullDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const ConvexHull& hull, const Pose& pose,
+                        PairGeometry& out) {
+  const Eigen::Vector3d q0 = pose.R.transpose() * (p0 - pose.t), q1 = pose.R.transpose() * (p1 - pose.t);
+  const Eigen::Vector3d e = q1 - q0;
+  double best = -std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best_n = Eigen::Vector3d::UnitZ();
+  int best_edge_a = -1, best_edge_b = -1;  // the hull edge of an e × E candidate, else −1
+  auto consider = [&](const Eigen::Vector3d& n, int edge_a, int edge_b) {
+    const double f = std::min(n.dot(q0), n.dot(q1)) - hullSupport(hull, n);
+    if (f > best) best = f, best_n = n, best_edge_a = edge_a, best_edge_b = edge_b;
+  };
+  for (const auto& plane : hull.planes) consider(plane.head<3>(), -1, -1);
+  for (const auto& t : hull.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int i = t[static_cast<std::size_t>(k)], j = t[static_cast<std::size_t>((k + 1) % 3)];
+      if (i > j) continue;  // each edge once (its two triangles run along it both ways)
+      const Eigen::Vector3d c = e.cross(hull.vertices[static_cast<std::size_t>(j)] - hull.vertices[static_cast<std::size_t>(i)]);
+      if (c.norm() <= 1e-12 * std::max(e.norm(), 1e-300)) continue;
+      consider(c.normalized(), i, j);
+      consider(-c.normalized(), i, j);
+    }
+  if (best > 0.0) {  // a separating axis: apart, the nearest points of the segment and the surface's triangles
+    segmentHullApart(q0, q1, hull, pose, out);
+    return;
+  }
+  Eigen::Vector3d a_local, b_local;
+  if (best_edge_a >= 0) {
+    // n ⊥ e and ⊥ E: the closest points of the segment and the edge's lines, d n apart.
+    double s = 0.0, t = 0.0;
+    const Eigen::Vector3d& v0 = hull.vertices[static_cast<std::size_t>(best_edge_a)];
+    const Eigen::Vector3d& v1 = hull.vertices[static_cast<std::size_t>(best_edge_b)];
+    closestSegmentParameters(q0, q1, v0, v1, s, t);
+    a_local = q0 + s * e;
+    b_local = a_local - best * best_n;
+  } else {
+    // A face's normal: the segment's end deepest along −n (its middle if it lies along the face), d n above the face.
+    const double x0 = best_n.dot(q0), x1 = best_n.dot(q1);
+    a_local = std::abs(x0 - x1) <= kFlat * e.norm() ? Eigen::Vector3d(0.5 * (q0 + q1)) : (x0 < x1 ? q0 : q1);
+    b_local = a_local - best * best_n;
+  }
+  out.distance = best;
+  out.normal = pose.R * best_n;
+  out.c_a = out.witness_a = pose.transformPoint(a_local);
+  out.c_b = out.witness_b = pose.transformPoint(b_local);
+  out.H.setZero();
+  out.free_count = 0;
+  out.exact = false;
+}
+
 }  // namespace rmpkit::collision

@@ -42,4 +42,13 @@ SupportShape supportShape(const Shape& shape, const Pose& pose);
 /// (segments, caps, rims) with their curvature; exact unless the contact is degenerate. No allocation.
 void supportDistance(const SupportShape& a, const SupportShape& b, PairGeometry& out);
 
+/// Signed distance (m) of a segment [p0, p1] (world) to a convex hull (world pose of its frame), exact: overlapping,
+/// by the separating-axis candidates (the hull's face normals, and e × E for the segment's direction e and each hull
+/// edge E, both signs), which contain every facet normal of hull ⊕ (−segment), so that when none separates them the
+/// largest f(n) = min(n·p0, n·p1) − max_v n·v among them is sd (≤ 0); apart, the least distance to the hull's
+/// triangles (edges and faces). Fills distance, normal (from the hull to the segment), c_a/witness_a on the segment and
+/// c_b/witness_b on the hull with c_a − c_b = d n; not exact (fixed-witness J̇ẏ). O(faces × vertices), no allocation.
+void segmentHullDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const ConvexHull& hull, const Pose& pose,
+                         PairGeometry& out);
+
 }  // namespace rmpkit::collision

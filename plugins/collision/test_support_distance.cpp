@@ -1,15 +1,18 @@
 // support_distance.cpp: signed distances of spheres, capsules, cylinders and boxes from their support functions,
 // against known answers (overlaps shallow and deep, turned three ways), against FCL where they are apart, against a
-// dense search of directions and FCL where they overlap (the normal pushes them out), and without allocation.
+// dense search of directions and FCL where they overlap (the normal pushes them out), and without allocation; a
+// capsule against a hull (the 0.1 m cube) against the same capsule and the cube as a box.
 #include <cmath>
 #include <random>
 
 #include <catch2/catch.hpp>
 
+#include "collision_bodies.hpp"
 #include "fcl_distance.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/test_support.hpp"
 #include "support_distance.hpp"
+#include "test_helpers.hpp"
 
 using namespace rmpkit;
 using namespace rmpkit::collision;
@@ -236,4 +239,61 @@ TEST_CASE("support distances allocate nothing", "[collision]") {
         INFO(kindName(a.kind) << " vs " << kindName(b.kind) << (pose == &inside ? ", overlapping" : ", apart"));
         CHECK(allocations == 0);
       }
+}
+
+TEST_CASE("a capsule against a hull: the cube's hull reads the cube's box, apart and overlapping", "[collision]") {
+  // The cube OBJ (half size 0.05 m) as a hull (FCL Convex), against the same cube as a box by the support functions:
+  // known answers first (a capsule lying into the top face by 0.01, 0.02 and 0.035 m, the last with its core inside;
+  // one through the cube's upper half; one 0.03 m above), then random poses, both argument orders.
+  const Shape hull = meshShape(std::make_shared<const TriangleMesh>(loadMesh(test_helpers::cubeObj(0.05, false))), true);
+  const Shape cube = box({0.05, 0.05, 0.05});
+  const FclObject hull_fcl(hull);
+  FclScratch scratch;
+  struct Known {
+    Shape capsule;
+    Pose pose;
+    double distance;
+  };
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  const std::vector<Known> known = {
+      {capsule(0.02, 0.04), along(x, {0.0, 0.01, 0.06}), -0.01},
+      {capsule(0.02, 0.04), along(x, {0.0, 0.01, 0.05}), -0.02},
+      {capsule(0.02, 0.04), along(x, {0.01, 0.0, 0.035}), -0.035},
+      {capsule(0.02, 0.08), along(x, {0.0, 0.0, 0.02}), -0.05},
+      {capsule(0.02, 0.04), along(x, {0.0, 0.0, 0.1}), 0.03},
+  };
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  const Pose pose_hull{turn, Eigen::Vector3d(0.01, -0.02, 0.03)};
+  for (std::size_t k = 0; k < known.size(); ++k) {
+    const Pose pose{turn * known[k].pose.R, pose_hull.transformPoint(known[k].pose.t)};
+    const FclObject capsule_fcl(known[k].capsule);
+    PairGeometry g;
+    fclDistance(capsule_fcl, pose, hull_fcl, pose_hull, scratch, g);
+    INFO("case " << k << ": d " << g.distance << " n " << g.normal.transpose());
+    CHECK(g.distance == Approx(known[k].distance).margin(1e-9));
+    CHECK(g.normal.dot(turn.col(2)) > 1.0 - 1e-9);  // up, out of the top face
+    CHECK((g.witness_a - g.witness_b - g.distance * g.normal).norm() < 1e-9);
+  }
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int apart = 0, overlapping = 0;
+  const Shape rod = capsule(0.02, 0.06);
+  const FclObject rod_fcl(rod);
+  for (int trial = 0; trial < test::sampleCount(200, 40); ++trial) {
+    const Pose pose_rod{Eigen::AngleAxisd(3.0 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized()).toRotationMatrix(),
+                        0.12 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng))};
+    const PairGeometry exact = supportPair(rod, pose_rod, cube, pose_hull);
+    PairGeometry g, swapped;
+    fclDistance(rod_fcl, pose_rod, hull_fcl, pose_hull, scratch, g);
+    fclDistance(hull_fcl, pose_hull, rod_fcl, pose_rod, scratch, swapped);
+    INFO("trial " << trial << ": box " << exact.distance << ", hull " << g.distance << ", swapped " << swapped.distance);
+    CHECK(g.distance == Approx(exact.distance).margin(1e-9));
+    CHECK(swapped.distance == Approx(exact.distance).margin(1e-9));
+    CHECK(g.normal.dot(exact.normal) > 1.0 - 1e-6);
+    CHECK(swapped.normal.dot(-exact.normal) > 1.0 - 1e-6);
+    CHECK((g.witness_a - g.witness_b - g.distance * g.normal).norm() < 1e-6);
+    (exact.distance < 0.0 ? overlapping : apart)++;
+  }
+  CHECK(overlapping > 10);
+  CHECK(apart > 10);
 }
