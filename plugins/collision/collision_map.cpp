@@ -1,6 +1,7 @@
 // map/collision: its parameters, its construction (bodies and obstacles, the pair plan, FCL objects) and its
 // description for rmpkit describe. The per-step evaluation is in collision_evaluation.cpp.
 #include "collision_map.hpp"
+#include "support_distance.hpp"
 
 #include <algorithm>
 #include <sstream>
@@ -42,7 +43,7 @@ void CollisionMap::Settings::declare(ParamFields<Settings>& f) {
            {{"capsule", CylinderAs::Capsule}, {"enclosing_capsule", CylinderAs::EnclosingCapsule},
             {"cylinder", CylinderAs::Cylinder}},
            "URDF cylinders as capsules of the same length, as capsules enclosing them (both exact without FCL), "
-           "or as cylinders (FCL)");
+           "or as cylinders (exact without FCL, by their support functions)");
   f.choice("meshes", &S::meshes, {{"mesh", MeshAs::Mesh}, {"hull", MeshAs::Hull}},
            "the robot's mesh bodies by their triangles (a closed mesh has an inside) or by their convex hulls "
            "(faster; a signed distance inside); a mesh obstacle chooses with its own 'hull' key");
@@ -95,11 +96,17 @@ std::string CollisionMap::checkParent(const ParentSpace& parent) const {
 std::vector<std::string> CollisionMap::describe() const {
   std::vector<std::string> lines;
   const std::vector<Pair>& pairs = plan_.pairs;
-  int self = 0, analytic_pairs = 0;
-  for (const Pair& p : pairs) self += p.self ? 1 : 0, analytic_pairs += p.analytic ? 1 : 0;
+  // How a pair is answered: "" in closed form, " (support functions)" (primitives, exact too), " (FCL)" (meshes, hulls).
+  auto method = [&](const Pair& p) -> std::string {
+    if (p.analytic) return "";
+    const Shape& b = p.self ? bodies_[p.b].shape : obstacles_[p.b].shape;
+    return bySupport(bodies_[p.a].shape, b) ? " (support functions)" : " (FCL)";
+  };
+  int self = 0, exact_pairs = 0;
+  for (const Pair& p : pairs) self += p.self ? 1 : 0, exact_pairs += method(p) == " (FCL)" ? 0 : 1;
   std::ostringstream head;
   head << pairs.size() << " pairs checked (" << pairs.size() - self << " robot-world, " << self
-       << " self-collision; " << analytic_pairs << " exact without FCL), " << rows_ << " rows, influence radius "
+       << " self-collision; " << exact_pairs << " exact without FCL), " << rows_ << " rows, influence radius "
        << settings_.influence_radius << " m";
   lines.push_back(head.str());
   std::ostringstream skipped;
@@ -111,7 +118,7 @@ std::vector<std::string> CollisionMap::describe() const {
   for (const auto& b : bodies_)
     lines.push_back("body " + b.name + ": " + kindName(b.shape.kind) + (b.moves ? "" : " (fixed to the world)"));
   for (const Pair& p : pairs)
-    if (p.self) lines.push_back("self pair: " + p.name_a + " ~ " + p.name_b + (p.analytic ? "" : " (FCL)"));
+    if (p.self) lines.push_back("self pair: " + p.name_a + " ~ " + p.name_b + method(p));
   // Every skipped pair, grouped by reason: "always overlapping, not checked: a ~ b".
   for (int reason = 0; reason < kSkipReasons; ++reason)
     for (const SkippedPair& s : plan_.skipped)

@@ -23,11 +23,10 @@ struct SupportShape {
 bool hasSupportShape(Shape::Kind kind);
 
 
-/// Whether a pair that is not analytic(a, b) goes to supportDistance (both shapes primitives: hasSupportShape) rather
-/// than to FCL (a mesh or a hull).
-inline bool bySupport(const Shape& a, const Shape& b) {
-  return hasSupportShape(a.kind) && hasSupportShape(b.kind) && !analytic(a, b);
-}
+/// Whether a pair that the plan does not answer in closed form (Pair::analytic) goes to supportDistance (both shapes
+/// primitives: hasSupportShape) rather than to FCL (a mesh or a hull). A self pair of a sphere or capsule and a box
+/// is one: the closed form of geometry.cpp takes the box as translating.
+inline bool bySupport(const Shape& a, const Shape& b) { return hasSupportShape(a.kind) && hasSupportShape(b.kind); }
 
 /// The shape (sphere: ball; capsule: axis segment and ball; cylinder: axis segment and disk; box: three edge
 /// half-vectors) at the world pose of its shape frame.

@@ -78,7 +78,7 @@ TEST_CASE("map/collision J and J̇ẏ against finite differences for every kind 
       REQUIRE(built.map->pairs().size() == 1);
       const Shape& body_shape = built.map->bodies()[0].shape;
       const Shape& obstacle_shape = built.map->obstacles()[0].shape;
-      const bool by_support = bySupport(body_shape, obstacle_shape);
+      const bool by_support = !built.map->pairs()[0].analytic && bySupport(body_shape, obstacle_shape);
       const bool exact = (built.map->pairs()[0].analytic && shape != CollisionBody::Shape::Cylinder) || by_support;
       const double step = built.map->pairs()[0].analytic || by_support ? 1e-6 : 1e-4;
       for (int trial = 0; trial < 5; ++trial) {

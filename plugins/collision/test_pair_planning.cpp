@@ -95,7 +95,7 @@ TEST_CASE("pair planning: every skipped pair of a robot written for the test has
                                  "slider2/puck ~ tip/tip_ball", "slider3/ball ~ tip/tip_ball"});
   // 'slider3 slider1' names the links, in either order; tip/tip_ball is on link tip, so s1 ~ tip_ball stays checked.
   CHECK(skippedNames(plan, SkipReason::Allowed) == std::vector<std::string>{"slider1/s1 ~ slider3/ball"});
-  // The swept sphere first: the puck against the plate (an FCL pair; its FCL objects made by the planner).
+  // The swept sphere first: the puck against the plate (not in closed form: by the support functions).
   CHECK(skippedNames(plan, SkipReason::AlwaysOverlapping) == std::vector<std::string>{"slider2/puck ~ base/plate"});
   // The bodies fixed to the world against the static wall; against the moving drone they are checked.
   CHECK(skippedNames(plan, SkipReason::Static) == std::vector<std::string>{"base/foot ~ wall", "base/plate ~ wall"});
@@ -219,12 +219,14 @@ TEST_CASE("map/collision takes the experiment's seed and describes every skipped
   CHECK(map.plan().seed == 42);
   const std::vector<std::string> lines = map.describe();
   auto has = [&](const std::string& line) { return std::find(lines.begin(), lines.end(), line) != lines.end(); };
-  CHECK(has("16 pairs checked (10 robot-world, 6 self-collision; 13 exact without FCL), 16 rows, influence radius 0.3 m"));
+  // Every pair exact without FCL: 13 in closed form, the plate (a box) against the drone, the ball and the tip ball
+  // by the support functions.
+  CHECK(has("16 pairs checked (10 robot-world, 6 self-collision; 16 exact without FCL), 16 rows, influence radius 0.3 m"));
   CHECK(has("not checked: 7 body pairs on the same or adjacent links, 1 allowed, 1 overlapping in all 200 sampled "
             "configurations (seed 42), 2 fixed body / static obstacle"));
   CHECK(has("same or adjacent links, not checked: slider3/ball ~ tip/tip_ball"));
   CHECK(has("allowed, not checked: slider1/s1 ~ slider3/ball"));
   CHECK(has("always overlapping, not checked: slider2/puck ~ base/plate"));
   CHECK(has("fixed body / static obstacle, not checked: base/plate ~ wall"));
-  CHECK(has("self pair: slider3/ball ~ base/plate (FCL)"));
+  CHECK(has("self pair: slider3/ball ~ base/plate (support functions)"));
 }
