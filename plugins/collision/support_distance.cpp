@@ -83,6 +83,11 @@ void consider(const PairSupport& p, const Eigen::Vector3d& n, double& best, Eige
   if (f > best) best = f, best_n = n;
 }
 
+/// Newton steps and step halvings per start: a smooth maximum is reached in a few steps from a sample; a maximum at a
+/// kink (already a candidate of its own) is only approached, so more steps there cost time and gain nothing.
+constexpr int kNewtonSteps = 16;
+constexpr int kHalvings = 12;
+
 /// Below this step (rad) Newton's method goes on without asking f to grow: near a maximum f changes by its rounding
 /// alone (1e-17 m) over 1e-8 rad, so a test on f would stop n there, and J with it (its FD curvature by 1e-4).
 constexpr double kPolish = 1e-6;
@@ -91,7 +96,7 @@ constexpr double kPolish = 1e-6;
 double circleNewton(const PairSupport& p, int skip, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double theta) {
   auto at = [&](double t) { return Eigen::Vector3d(std::cos(t) * e1 + std::sin(t) * e2); };
   double f = value(p, at(theta));
-  for (int iteration = 0; iteration < 40; ++iteration) {
+  for (int iteration = 0; iteration < kNewtonSteps; ++iteration) {
     const Eigen::Vector3d n = at(theta), t = -std::sin(theta) * e1 + std::cos(theta) * e2;
     Eigen::Vector3d g;
     Eigen::Matrix3d G;
@@ -109,7 +114,7 @@ double circleNewton(const PairSupport& p, int skip, const Eigen::Vector3d& e1, c
       continue;
     }
     bool improved = false;
-    for (int halving = 0; halving < 30 && !improved; ++halving, step *= 0.5) {
+    for (int halving = 0; halving < kHalvings && !improved; ++halving, step *= 0.5) {
       const double candidate = value(p, at(theta + step));
       if (candidate > f) f = candidate, theta += step, improved = true;
     }
@@ -121,7 +126,7 @@ double circleNewton(const PairSupport& p, int skip, const Eigen::Vector3d& e1, c
 /// Newton's method on the sphere from n off every circle; returns the best n reached.
 Eigen::Vector3d sphereNewton(const PairSupport& p, Eigen::Vector3d n) {
   double f = value(p, n);
-  for (int iteration = 0; iteration < 40; ++iteration) {
+  for (int iteration = 0; iteration < kNewtonSteps; ++iteration) {
     Eigen::Vector3d t1, t2, g;
     Eigen::Matrix3d G;
     planeBasis(n, t1, t2);
@@ -143,7 +148,7 @@ Eigen::Vector3d sphereNewton(const PairSupport& p, Eigen::Vector3d n) {
       continue;
     }
     bool improved = false;
-    for (int halving = 0; halving < 30 && !improved; ++halving, step *= 0.5) {
+    for (int halving = 0; halving < kHalvings && !improved; ++halving, step *= 0.5) {
       const Eigen::Vector3d m = (n + step.x() * t1 + step.y() * t2).normalized();
       const double candidate = value(p, m);
       if (candidate > f) f = candidate, n = m, improved = true;
