@@ -8,7 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "rmpkit/kinematics.hpp"
-#include "test_helpers.hpp"
+#include "random_world.hpp"
 
 using namespace rmpkit;
 using namespace rmpkit::collision;
@@ -16,25 +16,6 @@ using namespace rmpkit::collision;
 namespace {
 
 using namespace rmpkit::collision::test_helpers;
-
-/// Smallest clearance (m) of all checked pairs at q, or +inf if no pair is within the map's radius.
-double clearanceAt(const CollisionMap& map, const RobotModel& robot, const Eigen::VectorXd& q) {
-  Kinematics kin(robot);
-  const Eigen::VectorXd v = Eigen::VectorXd::Zero(robot.nv());
-  kin.update(q, v);
-  auto ws = map.createWorkspace(test::robotRoot(robot));
-  const int m = map.dim();
-  Eigen::VectorXd x(m), xd(m), jd(m);
-  Eigen::MatrixXd J(m, robot.nv());
-  TaskMapInput in{q, v, &kin, 0.0};
-  TaskMapOutput out{x, xd, J, jd};
-  map.evaluate(in, out, ws.get());
-  StepMetric metrics[4];
-  const int n = map.stepMetrics(ws.get(), metrics, 4);
-  for (int k = 0; k < n; ++k)
-    if (std::string(metrics[k].key) == "min_clearance_m") return metrics[k].value;
-  return std::numeric_limits<double>::infinity();
-}
 
 struct LoopResult {
   double min_clearance = std::numeric_limits<double>::infinity();
@@ -97,49 +78,25 @@ TEST_CASE("closed loop: 50 random worlds of 5 to 20 obstacles, random targets, n
   const int worlds = test::sampleCount(50, 8);
   const auto robot = test::loadRobot("panda/panda.urdf");
   std::mt19937 rng(2024);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   int targets = 0, reached = 0;
   double worst_clearance = std::numeric_limits<double>::infinity();
-  Kinematics kin(*robot);
   for (int world_index = 0; world_index < worlds; ++world_index) {
     // Obstacles around the arm, none within 0.08 m of it in the ready pose; a floor below everything.
-    const int count = 5 + static_cast<int>(unit(rng) * 16);
-    World world;
-    world.obstacles = loadObstacles({"{name: floor, type: plane, position: [0, 0, -0.02]}"});
-    int attempts = 0;
-    while (static_cast<int>(world.obstacles.size()) < count + 1 && attempts++ < 500) {
-      const Eigen::Vector3d p(-0.5 + 1.3 * unit(rng), -0.8 + 1.6 * unit(rng), 0.05 + 0.9 * unit(rng));
-      const Eigen::Vector3d rpy(3 * unit(rng), 3 * unit(rng), 3 * unit(rng));
-      const double size = 0.03 + 0.07 * unit(rng);
-      const int kind = static_cast<int>(unit(rng) * 4);
-      const std::string name = "o" + std::to_string(world.obstacles.size());
-      std::string entry = "{name: " + name + ", position: " + vec(p) + ", rpy: " + vec(rpy);
-      if (kind == 0) entry += ", type: sphere, radius: " + std::to_string(size) + "}";
-      if (kind == 1) entry += ", type: box, size: " + vec(Eigen::Vector3d(2 * size, 1.5 * size, size)) + "}";
-      if (kind == 2) entry += ", type: capsule, radius: " + std::to_string(0.5 * size) + ", length: " + std::to_string(3 * size) + "}";
-      if (kind == 3) entry += ", type: cylinder, radius: " + std::to_string(0.6 * size) + ", length: " + std::to_string(2 * size) + "}";
-      World trial = world;
-      trial.obstacles.push_back(loadObstacles({entry})[0]);
-      const auto probe = makeMap(robot, trial, "{self_collision: false, influence_radius: 0.5}");
-      if (clearanceAt(*probe, *robot, readyPose()) > 0.08) world = trial;
-    }
+    RandomWorldSpec spec;
+    spec.count = 5 + static_cast<int>(unitDraw(rng) * 16);
+    spec.centre = aroundThePanda;
+    spec.keep_clear = {readyPose()};
+    spec.margin = 0.08;
+    const World world = randomWorld(rng, robot, spec).world;
     const auto map = makeMap(robot, world, "{}");
     const auto world_only = makeMap(robot, world, "{self_collision: false}");
     // Targets: the hand position of a random configuration that is clear of the world by 0.05 m and of itself,
     // so that each target can be reached without collision.
     Eigen::VectorXd q = readyPose(), v = Eigen::VectorXd::Zero(7);
     for (int target = 0; target < 2; ++target) {
-      std::optional<Eigen::Vector3d> goal;
-      for (int attempt = 0; attempt < 200 && !goal; ++attempt) {
-        Eigen::VectorXd qg = readyPose();
-        for (int i = 0; i < 7; ++i) qg[i] += (unit(rng) - 0.5) * (i == 0 ? 2.0 : 1.0);
-        qg = qg.cwiseMax(robot->lowerLimits()).cwiseMin(robot->upperLimits());
-        kin.update(qg, v);
-        const Eigen::Vector3d hand = kin.linkPose(robot->linkIndex("panda_hand_tcp")).t;
-        if (hand.z() > 0.15 && clearanceAt(*world_only, *robot, qg) > 0.05 && clearanceAt(*map, *robot, qg) > 0.005)
-          goal = hand;
-      }
-      if (!goal) continue;
+      const std::optional<Eigen::VectorXd> qg = randomClearConfiguration(rng, *robot, *world_only, *map);
+      if (!qg) continue;
+      const std::optional<Eigen::Vector3d> goal = handPosition(*robot, *qg);
       const LoopResult run = runLoop(robot, map, goal, q, v, 3.0, 0.01, true);
       INFO("world " << world_index << " (" << world.obstacles.size() << " obstacles), target " << target << ": clearance "
                     << run.min_clearance << " m at " << run.closest << ", final error " << run.final_error << " m");
