@@ -77,6 +77,7 @@ add_executable(rmpkit_tests
 target_link_libraries(rmpkit_tests PRIVATE rmpkit_test_main rmpkit_test_support rmpkit_kdl_oracle urdfdom::urdfdom_model)
 add_dependencies(rmpkit_tests rmpkit rmpkit_robot_loop)
 add_subdirectory(plugins)
+add_subdirectory(campaigns)
 # The tests load the test plugins (and the in-tree ones, see the top-level CMakeLists.txt): build them first.
 add_dependencies(rmpkit_tests rmpkit_plugin_test_kinds rmpkit_plugin_malformed_schema rmpkit_plugin_abi_mismatch rmpkit_plugin_duplicate_id
   rmpkit_plugin_missing_manifest rmpkit_plugin_not_a_plugin rmpkit_plugin_wrong_prefix)
