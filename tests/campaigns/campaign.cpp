@@ -572,7 +572,8 @@ int reportRandomWorlds(const std::vector<RunRecord>& records, const RandomWorlds
   }
   const int runs = static_cast<int>(records.size());
   out << "runs:                     " << runs << " (seeds " << options.seed << " to " << options.seed + runs - 1
-      << "; 5 to 20 obstacles within " << kNearPath << " m of the hand's straight path)\n";
+      << "; 5 to 20 obstacles wanted, each within " << kNearPath
+      << " m of the hand's straight path)\n";
   out << "penetrations:             " << penetrations << " runs (a signed distance below " << kPenetration << " m)\n";
   if (worst != nullptr)
     out << "worst clearance:          " << fixed(worst->min_clearance, 6) << " m, seed " << worst->seed << ", "
