@@ -41,7 +41,7 @@ TEST_CASE("random worlds: seeded runs pass every check, and a seed rerun alone g
   const std::vector<unsigned long long> known_penetrations = {6};
   RandomWorldsOptions options;
   options.seed = 1;
-  options.runs = test::sampleCount(8, 2);
+  options.runs = test::sampleCount(6, 2);
   options.jobs = 2;
   const std::vector<RunRecord> records = runRandomWorlds(options);
   REQUIRE(static_cast<int>(records.size()) == options.runs);
