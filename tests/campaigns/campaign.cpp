@@ -374,7 +374,9 @@ std::string LongRunResult::failures() const {
   std::string text;
   auto add = [&](const std::string& line) { text += line + "\n"; };
   if (allocations > 0) add(std::to_string(allocations) + " heap allocations during the steps");
-  if (!rssFlat()) add("resident memory changed after the first sample");
+  if (!rssFlat())
+    add("resident memory changed after the sample at step " +
+        std::to_string(rss_kib.size() > 1 ? rss_kib[1].first : 0LL));
   if (metric_drift > kDriftTolerance || force_drift > kDriftTolerance || acceleration_drift > kDriftTolerance ||
       state_drift > kDriftTolerance)
     add("drift between steps " + std::to_string(begin_step) + " and " + std::to_string(end_step) + " above " +
