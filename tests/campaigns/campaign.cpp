@@ -152,13 +152,14 @@ bool drawStartAndGoal(std::mt19937& rng, Eigen::VectorXd& start, Eigen::VectorXd
 
 /// The overrides of tests/campaigns/panda_random_world.yaml that make a run: its start, world and target.
 std::vector<std::string> runOverrides(const Eigen::VectorXd& start, const Eigen::Vector3d& target,
-                                      const RandomWorld& world, bool avoidance) {
+                                      const RandomWorld& world, bool avoidance, const std::vector<std::string>& extra) {
   std::string obstacles;
   for (const std::string& entry : world.entries) obstacles += (obstacles.empty() ? "" : ", ") + entry;
   std::vector<std::string> overrides = {"robot.q0=" + yamlList(start), "world.obstacles=[" + obstacles + "]",
                                         "tree.hand.reach.params.goal=" + yamlList(target),
                                         "tree.guide.params.ik_position=" + yamlList(target)};
   if (!avoidance) overrides.push_back("tree.collision.avoid.weight=0");
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
   return overrides;
 }
 
@@ -241,7 +242,7 @@ std::string RunRecord::failures() const {
   return text;
 }
 
-RunRecord runRandomWorld(unsigned long long seed, bool avoidance) {
+RunRecord runRandomWorld(unsigned long long seed, bool avoidance, const std::vector<std::string>& overrides) {
   const auto start_time = std::chrono::steady_clock::now();
   RunRecord record;
   record.seed = seed;
@@ -259,7 +260,7 @@ RunRecord runRandomWorld(unsigned long long seed, bool avoidance) {
     spec.margin = 0.05;
     const RandomWorld world = randomWorld(rng, f.robot, spec);
     record.obstacles = static_cast<int>(world.entries.size()) - 1;
-    record.overrides = runOverrides(start, target, world, avoidance);
+    record.overrides = runOverrides(start, target, world, avoidance, overrides);
     closedLoop(randomWorldConfiguration(record.overrides), target, record);
   } catch (const std::exception& problem) {
     record.error = problem.what();
@@ -275,7 +276,8 @@ std::vector<RunRecord> runRandomWorlds(const RandomWorldsOptions& options, const
   std::mutex progress_mutex;
   auto worker = [&] {
     for (int i = next++; i < options.runs; i = next++) {
-      records[static_cast<std::size_t>(i)] = runRandomWorld(options.seed + static_cast<unsigned long long>(i), options.avoidance);
+      records[static_cast<std::size_t>(i)] =
+          runRandomWorld(options.seed + static_cast<unsigned long long>(i), options.avoidance, options.overrides);
       const int finished = ++done;
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
@@ -479,6 +481,7 @@ namespace {
 
 const char* const kUsage =
     "usage: rmpkit_campaign random-worlds [--runs N] [--seed S] [--jobs J] [--csv FILE] [--without-avoidance]\n"
+    "                                     [--set PATH=VALUE]...\n"
     "       rmpkit_campaign long-run [--steps N] [--settle N]";
 
 /// A bad command line: the message, then the usage.
@@ -553,7 +556,9 @@ int reportRandomWorlds(const std::vector<RunRecord>& records, const RandomWorlds
     if (r.failed()) {
       ++failed;
       out << "FAIL seed " << r.seed << ": " << r.failures() << "\n  rerun: " << program << " random-worlds --runs 1 --seed "
-          << r.seed << (options.avoidance ? "" : " --without-avoidance") << "\n";
+          << r.seed << (options.avoidance ? "" : " --without-avoidance");
+      for (const std::string& o : options.overrides) out << " --set '" << o << "'";
+      out << "\n";
       if (!r.overrides.empty()) {
         out << "  inspect: rmpkit run tests/campaigns/panda_random_world.yaml";
         for (const std::string& o : r.overrides) out << " --set '" << o << "'";
@@ -604,7 +609,9 @@ int randomWorldsCommand(const std::vector<std::string>& args, const std::string&
                         std::ostream& err) {
   RandomWorldsOptions options;
   std::string csv;
-  for (const auto& [name, value] : readOptions(args, {"--runs", "--seed", "--jobs", "--csv"}, {"--without-avoidance"})) {
+  for (const auto& [name, value] :
+       readOptions(args, {"--runs", "--seed", "--jobs", "--csv", "--set"}, {"--without-avoidance"})) {
+    if (name == "--set") options.overrides.push_back(value);
     if (name == "--runs") options.runs = static_cast<int>(wholeNumber(name, value, 1, 1000000));
     if (name == "--seed") options.seed = wholeNumber(name, value, 0, 4294967295ull);
     if (name == "--jobs") options.jobs = static_cast<int>(wholeNumber(name, value, 1, 256));
@@ -615,6 +622,12 @@ int randomWorldsCommand(const std::vector<std::string>& args, const std::string&
   if (options.seed + static_cast<unsigned long long>(options.runs) - 1 > 4294967295ull)
     throw UsageProblem{"--seed " + std::to_string(options.seed) + " with --runs " + std::to_string(options.runs) +
                        ": the last seed would pass 4294967295"};
+  if (!options.overrides.empty()) {  // a bad --set stops the campaign before any run, with the loader's message
+    LoadOptions load;
+    load.registry = test::pluginRegistry();
+    load.overrides = options.overrides;
+    loadConfiguration(test::sourcePath("tests/campaigns/panda_random_world.yaml"), load);
+  }
   const auto start = std::chrono::steady_clock::now();
   const int every = std::max(1, options.runs / 10);
   const auto records = runRandomWorlds(options, [&](int done, int total) {

@@ -31,6 +31,9 @@ struct RandomWorldsOptions {
   int runs = 10;                ///< how many runs
   int jobs = 1;                 ///< threads; the records do not depend on it
   bool avoidance = true;        ///< false: the avoidance leaf at weight 0, to show that the checks fire
+  /// More overrides of tests/campaigns/panda_random_world.yaml for every run ("tree.collision.params.x_min=0.001"),
+  /// applied after the run's own: to try a change of the tree on every seed
+  std::vector<std::string> overrides;
 };
 
 /// What one run of the random-world campaign found.
@@ -67,8 +70,8 @@ struct RunRecord {
 std::vector<RunRecord> runRandomWorlds(const RandomWorldsOptions& options,
                                        const std::function<void(int, int)>& progress = {});
 
-/// One run of the random-world campaign for a seed (what runRandomWorlds() records for it).
-RunRecord runRandomWorld(unsigned long long seed, bool avoidance);
+/// One run of the random-world campaign for a seed (what runRandomWorlds() records for it), with extra overrides.
+RunRecord runRandomWorld(unsigned long long seed, bool avoidance, const std::vector<std::string>& overrides = {});
 
 /// The campaign's checksum: FNV-1a over the runs' checksums in seed order.
 std::uint64_t combinedChecksum(const std::vector<RunRecord>& records);
@@ -121,7 +124,7 @@ constexpr double kDriftTolerance = 1e-9;
 /// The long run: tests/campaigns/panda_orbits.yaml for options.steps steps, progress(step) every steps/10 steps.
 LongRunResult runLongRun(const LongRunOptions& options, const std::function<void(long long)>& progress = {});
 
-/// The program: `random-worlds [--runs N] [--seed S] [--jobs J] [--csv FILE] [--without-avoidance]` or
+/// The program: `random-worlds [--runs N] [--seed S] [--jobs J] [--csv FILE] [--without-avoidance] [--set P=V]...` or
 /// `long-run [--steps N] [--settle N]`; program names it in the rerun commands it prints. Returns the exit code: 0 all checks
 /// passed, 1 a check failed, 2 bad arguments.
 int campaignMain(const std::vector<std::string>& args, const std::string& program, std::ostream& out,

@@ -74,6 +74,12 @@ TEST_CASE("random worlds without avoidance: penetrations are found, each with it
   CHECK_THAT(outcome.out, Catch::Contains("FAIL seed 3: penetration: -"));
   CHECK_THAT(outcome.out, Catch::Contains("\n  rerun: rmpkit_campaign random-worlds --runs 1 --seed 3 --without-avoidance\n"));
   CHECK_THAT(outcome.out, Catch::Contains("result:                   FAIL ("));
+  // The same through --set, which reaches every run and its rerun command.
+  const Outcome by_set = runMain({"random-worlds", "--runs", "1", "--seed", "3", "--set", "tree.collision.avoid.weight=0"});
+  CHECK(by_set.exit_code == 1);
+  CHECK_THAT(by_set.out, Catch::Contains("FAIL seed 3: penetration: -"));
+  CHECK_THAT(by_set.out,
+             Catch::Contains("\n  rerun: rmpkit_campaign random-worlds --runs 1 --seed 3 --set 'tree.collision.avoid.weight=0'\n"));
 }
 
 TEST_CASE("long run: moving obstacles, no allocation in the steps, flat memory, no drift at the same phase",
@@ -130,6 +136,7 @@ TEST_CASE("random worlds: obstacle centres lie within the distance of the hand's
 TEST_CASE("the campaign's command line: bad arguments by their message, exit code 2", "[campaign]") {
   const std::string usage =
       "usage: rmpkit_campaign random-worlds [--runs N] [--seed S] [--jobs J] [--csv FILE] [--without-avoidance]\n"
+      "                                     [--set PATH=VALUE]...\n"
       "       rmpkit_campaign long-run [--steps N] [--settle N]\n";
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{}, "expected a mode, random-worlds or long-run"},
@@ -152,6 +159,11 @@ TEST_CASE("the campaign's command line: bad arguments by their message, exit cod
     CHECK(outcome.err == "rmpkit_campaign: " + message + "\n" + usage);
     CHECK(outcome.out.empty());
   }
+  const Outcome bad_set = runMain({"random-worlds", "--set", "tree.collision.params.nope=1"});
+  CHECK(bad_set.exit_code == 2);
+  CHECK_THAT(bad_set.err, Catch::StartsWith("rmpkit_campaign: --set tree.collision.params.nope=1: error: "
+                                            "/tree/collision (map/collision): unknown parameter 'nope'\n"));
+  CHECK(bad_set.out.empty());
   const Outcome short_run = runMain({"long-run", "--steps", "5000", "--settle", "3000"});
   CHECK(short_run.exit_code == 2);
   CHECK(short_run.err ==
