@@ -48,7 +48,8 @@ void CollisionMap::Settings::declare(ParamFields<Settings>& f) {
            "the robot's mesh bodies by their triangles (a closed mesh has an inside) or by their convex hulls "
            "(faster; a signed distance inside); a mesh obstacle chooses with its own 'hull' key");
   f.integer("max_active_pairs", &S::max_active_pairs,
-            "rows of the map: at most this many pairs act per step (the nearest)", "").min(1).max(4096);
+            "rows of the map: at most this many pairs act per step (the nearest); the default, the most, keeps every "
+            "pair: a cap drops the farther ones abruptly in crowded places (issue #21's campaign)", "").min(1).max(4096);
   f.integer("always_overlapping_samples", &S::always_overlapping_samples,
             "self pairs that overlap in every one of this many random configurations (drawn from the experiment's "
             "seed) are skipped (0: none)", "")

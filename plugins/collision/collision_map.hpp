@@ -35,7 +35,7 @@ class CollisionMap : public TaskMap, public MapReporting {
     std::vector<std::string> allowed;        ///< link pairs never checked, each "link_a link_b"
     CylinderAs cylinders = CylinderAs::Capsule;  ///< how URDF cylinders become shapes
     MeshAs meshes = MeshAs::Mesh;            ///< how the robot's mesh bodies collide: triangles or convex hulls
-    long long max_active_pairs = 32;         ///< rows of the map
+    long long max_active_pairs = 4096;       ///< rows of the map: at most this many (default: every pair)
     int always_overlapping_samples = 200;    ///< configurations of the always-overlapping test (0: none)
     bool culling = true;                     ///< bounding-sphere broad phase on (off: every pair reaches the narrow phase)
     /// influence_radius (m), world, self_collision, allowed, cylinders, meshes, max_active_pairs,

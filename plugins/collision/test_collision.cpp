@@ -101,7 +101,9 @@ TEST_CASE("map/collision J and J̇ẏ against finite differences for every kind 
 TEST_CASE("map/collision self-collision pairs of the Panda against finite differences", "[collision]") {
   const auto robot = test::loadRobot("panda/panda.urdf");
   const Built built = buildMap(robot, World{}, "{influence_radius: 0.5}");
-  CHECK(built.map->dim() == 32);
+  // Every planned pair has its row by default (no cap of 32 nearest: issue #21's campaign).
+  CHECK(built.map->dim() == static_cast<int>(built.map->pairs().size()));
+  CHECK(built.map->pairs().size() > 32);
   std::mt19937 rng(11);
   int trials = 0;
   while (trials < 20) {

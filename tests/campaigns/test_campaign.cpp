@@ -36,9 +36,8 @@ double distanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, con
 }  // namespace
 
 TEST_CASE("random worlds: seeded runs pass every check, and a seed rerun alone gives its record", "[campaign]") {
-  // Seeds among these whose run penetrates an obstacle with avoidance on: the campaign's finding
-  // (docs/testing.md#campaigns), kept here so that this test fails once they stop penetrating as well.
-  const std::vector<unsigned long long> known_penetrations = {6};
+  // Seed 6 penetrated (−0.38 mm) while map/collision kept only its 32 nearest pairs (docs/testing.md#campaigns);
+  // with every pair kept, the default since, every seed must pass.
   RandomWorldsOptions options;
   options.seed = 1;
   options.runs = test::sampleCount(6, 2);
@@ -47,15 +46,7 @@ TEST_CASE("random worlds: seeded runs pass every check, and a seed rerun alone g
   REQUIRE(static_cast<int>(records.size()) == options.runs);
   for (const RunRecord& record : records) {
     INFO("seed " << record.seed << ": " << record.failures());
-    const bool known = std::count(known_penetrations.begin(), known_penetrations.end(), record.seed) > 0;
-    if (known) {
-      CHECK(record.min_clearance < kPenetration);
-      RunRecord without_penetration = record;
-      without_penetration.min_clearance = 0.0;
-      CHECK_FALSE(without_penetration.failed());  // nothing else went wrong
-    } else {
-      CHECK_FALSE(record.failed());
-    }
+    CHECK_FALSE(record.failed());
     CHECK(record.obstacles >= 5);
     CHECK(record.min_world_clearance < 0.3);  // the obstacles are near the path: some come within the radius
   }
