@@ -214,6 +214,29 @@ TEST_CASE("a run writes log.csv and summary.json that agree with a direct simula
   std::filesystem::remove_all(out);
 }
 
+TEST_CASE("--set below a YAML alias changes that place only, below its anchor every place", "[config][errors]") {
+  const std::string yaml = "robot:\n  urdf: " + kPanda + "\ntree:\n  hand:\n    type: map/link_point\n"
+                           "    params: {link: panda_hand_tcp}\n    children:\n"
+                           "      reach: {type: rmp/spring_damper, params: &gains {goal: [0.45, 0.25, 0.35], k_p: 25, "
+                           "k_d: 10, metric: 10}}\n"
+                           "      reach2: {type: rmp/spring_damper, params: *gains}\nsimulation: {duration: 0.1}\n";
+  CHECK(errorsOf(yaml) == "no error");
+  // At the alias: reach2 gets its own copy; reach keeps k_p = 25 (yaml-cpp's one shared node changed both before).
+  CHECK(errorsOf(yaml, {"tree.hand.reach2.params.k_p=-1"}) ==
+        "--set tree.hand.reach2.params.k_p=-1: error: /tree/hand/reach2 (rmp/spring_damper): parameter 'k_p' must be "
+        "> 0; got -1, expected a number > 0\n1 error");
+  // Two sets in the alias: the second lands in the copy the first made.
+  CHECK(errorsOf(yaml, {"tree.hand.reach2.params.k_p=30", "tree.hand.reach2.params.k_d=-2"}) ==
+        "--set tree.hand.reach2.params.k_d=-2: error: /tree/hand/reach2 (rmp/spring_damper): parameter 'k_d' must be "
+        ">= 0; got -2, expected a number >= 0\n1 error");
+  // At the anchor: as an edit of the file would, every place that uses it changes; the alias's error at the alias.
+  CHECK(errorsOf(yaml, {"tree.hand.reach.params.k_p=-1"}) ==
+        "test.yaml:9:49: error: /tree/hand/reach2 (rmp/spring_damper): parameter 'k_p' must be > 0; got -1, expected a "
+        "number > 0\n  note: through the alias *gains: the value is the anchor &gains (test.yaml:8:48)'s, as a --set "
+        "changed it\n--set tree.hand.reach.params.k_p=-1: error: /tree/hand/reach (rmp/spring_damper): parameter "
+        "'k_p' must be > 0; got -1, expected a number > 0\n2 errors");
+}
+
 TEST_CASE("a plugin whose createWorkspace() throws is a configuration error at its node", "[config][errors]") {
   const std::string plugins = std::string("plugins: [") + RMPKIT_TEST_PLUGIN_DIR + "/rmpkit_test_kinds.so]\n";
   std::string yaml = reachConfig(plugins);

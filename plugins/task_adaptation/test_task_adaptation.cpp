@@ -323,7 +323,7 @@ TEST_CASE("adapter/task_adaptation explains what it needs", "[task_adaptation]")
   std::string scale = twoTargets("{}");
   scale.replace(scale.find("scale: [0.5, 0.5]"), 17, "scale: [0.5]");
   CHECK_THROWS_WITH(loadConfigurationFromString(scale, "adapt.yaml", ""),
-                    Catch::Contains("input_space: got 1 values, expected 2 (one per coordinate of H: /tree/tool[0], /tree/tool[1])"));
+                    Catch::Contains("input_space: 'scale' has 1 value, expected 2 (one per coordinate of H: /tree/tool[0], /tree/tool[1])"));
 }
 
 TEST_CASE("the literal cosine, the evidence forms and the zero guard by hand", "[task_adaptation]") {

@@ -45,42 +45,46 @@ std::string placeOf(const std::string& source, const YAML::Mark& mark) {
   return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
 
-/// An override below an alias or its anchor would change every place that shares the value (yaml-cpp keeps one
-/// node for both): the error for it, or nullopt. path: the override's place as the validator names it.
-std::optional<Diagnostic> sharedOverride(const std::vector<AliasUse>& aliases, const std::string& path,
-                                         const std::string& expression, const std::string& source) {
-  for (const auto& alias : aliases) {
-    const bool at_alias = aliasHolding({alias}, path) != nullptr;
-    const bool at_anchor = path == alias.anchor_path || path.rfind(alias.anchor_path + ".", 0) == 0;
-    if (!at_alias && !at_anchor) continue;
-    const std::string alias_text = "the YAML alias *" + alias.anchor + " at '" + alias.path + "' (" +
-                                   placeOf(source, alias.mark) + ")";
-    const std::string anchor_text = "the anchor &" + alias.anchor + " at '" + alias.anchor_path + "' (" +
-                                    placeOf(source, alias.anchor_mark) + ")";
-    return Diagnostic{"--set " + expression, "", "",
-                      "'" + path + "' lies in " + (at_alias ? alias_text + ", one value with " + anchor_text
-                                                            : anchor_text + ", one value with " + alias_text) +
-                          ": setting it would change both",
-                      {"write the values out in place of the alias, or edit the anchor to change every place"}};
+/// Gives the alias at `segments` its own copy of the anchored value, so that a --set below it changes this place only
+/// (as if the file had the value written out there): yaml-cpp keeps one node for an anchor and its aliases. The copy
+/// replaces the alias in its mapping (moved to the mapping's end; its values located at the alias from now on).
+/// False where the alias is a list entry, which yaml-cpp cannot re-point without writing into the shared node.
+bool unshareAlias(YAML::Node& root, const std::vector<std::string>& segments) {
+  if (segments.empty()) return false;
+  YAML::Node parent = root;
+  for (std::size_t i = 0; i + 1 < segments.size(); ++i) {
+    if (parent.IsMap()) parent.reset(parent[segments[i]]);
+    else if (parent.IsSequence()) parent.reset(parent[std::stoul(segments[i])]);
+    else return false;
   }
-  return std::nullopt;
+  if (!parent.IsMap()) return false;
+  const YAML::Node copy = YAML::Clone(parent[segments.back()]);
+  parent.remove(segments.back());
+  parent[segments.back()] = copy;
+  return true;
 }
 
-/// Applies one override, unless it lands on a value an alias shares (then its error): tried on a copy first, which
-/// tells where it lands.
+/// Applies one override. Below an alias it first gives the alias its own copy (unshareAlias), so that only this place
+/// changes; below an anchor it changes the anchor and so every alias of it, as an edit of the file would. Where the
+/// alias cannot have its own copy (a list entry), the override is an error rather than a change of both places.
 void applyUnshared(YAML::Node& root, const std::string& expression, const std::vector<AliasUse>& aliases,
                    const std::string& source, std::vector<Diagnostic>& diagnostics,
                    std::vector<std::pair<std::string, std::string>>& applied) {
   if (!aliases.empty()) {
-    YAML::Node trial = YAML::Clone(root);
+    YAML::Node trial = YAML::Clone(root);  // where the override lands, as the validator names it
     std::vector<Diagnostic> trial_problems;
     std::vector<std::pair<std::string, std::string>> trial_applied;
     applyOverride(trial, expression, trial_problems, trial_applied);
-    if (!trial_applied.empty())
-      if (auto problem = sharedOverride(aliases, trial_applied.front().first, expression, source)) {
-        diagnostics.push_back(std::move(*problem));
-        return;
-      }
+    const AliasUse* alias = trial_applied.empty() ? nullptr : aliasHolding(aliases, trial_applied.front().first);
+    if (alias != nullptr && !unshareAlias(root, alias->segments)) {
+      diagnostics.push_back(Diagnostic{
+          "--set " + expression, "", "",
+          "'" + trial_applied.front().first + "' lies in the YAML alias *" + alias->anchor + " at '" + alias->path +
+              "' (" + placeOf(source, alias->mark) + "), a list entry, one value with the anchor &" + alias->anchor +
+              " at '" + alias->anchor_path + "' (" + placeOf(source, alias->anchor_mark) + "): setting it would change both",
+          {"write the value out in place of the alias, or set it in the anchor to change every place"}});
+      return;
+    }
   }
   applyOverride(root, expression, diagnostics, applied);
 }

@@ -87,9 +87,10 @@ void readInputSpace(YamlReader& reader, const YAML::Node& root, Configuration& c
   if (!stackNodes(reader, space_node, *configuration.tree, section.nodes, stacked, labels)) return;
   if (!selectCoordinates(reader, space_node, section.select, stacked, labels, *space)) return;
   if (section.scale.size() != space->dim()) {
+    const std::string count = std::to_string(section.scale.size()) + (section.scale.size() == 1 ? " value" : " values");
     reader.error(child(space_node, "scale"), "input_space.scale", "/input_space", "",
-                 "'scale' has " + std::to_string(section.scale.size()) + " values, expected " + std::to_string(space->dim()) +
-                     " (one per coordinate of H: " + joined(space->labels) + ")");
+                 "'scale' has " + count + ", expected " + std::to_string(space->dim()) + " (one per coordinate of H: " +
+                     joined(space->labels) + ")");
     return;
   }
   space->scale = section.scale;

@@ -87,7 +87,8 @@ class AliasScanner : public YAML::EventHandler {
     const auto place = nextPlace();
     const auto found = anchors_.find(anchor);
     if (place && found != anchors_.end())
-      aliases.push_back(AliasUse{normalized(*place), mark, found->second.name, found->second.path, found->second.mark});
+      aliases.push_back(
+          AliasUse{normalized(*place), *place, mark, found->second.name, found->second.path, found->second.mark});
     advance();
   }
   void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
@@ -211,11 +212,13 @@ void YamlReader::error(const YAML::Node& at, const std::string& yaml_path, const
                        const std::string& plugin, const std::string& message, std::vector<std::string> notes) {
   const std::string location = locate(at, yaml_path);
   if (const AliasUse* alias = aliasHolding(aliases_, yaml_path); alias && location.rfind("--set ", 0) != 0) {
-    const YAML::Mark value = at.Mark();
-    notes.push_back("through the alias *" + alias->anchor + ": the value is written at " + source_ + ":" +
-                    std::to_string(value.line + 1) + ":" + std::to_string(value.column + 1) + ", under the anchor &" +
-                    alias->anchor + " (" + source_ + ":" + std::to_string(alias->anchor_mark.line + 1) + ":" +
-                    std::to_string(alias->anchor_mark.column + 1) + ")");
+    auto place = [&](const YAML::Mark& mark) {
+      return source_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+    };
+    const std::string anchor = "the anchor &" + alias->anchor + " (" + place(alias->anchor_mark) + ")";
+    notes.push_back("through the alias *" + alias->anchor + ": " +
+                    (at.Mark().line >= 0 ? "the value is written at " + place(at.Mark()) + ", under " + anchor
+                                         : "the value is " + anchor + "'s, as a --set changed it"));
   }
   diagnostics.push_back(Diagnostic{location, path, plugin, message, std::move(notes)});
 }

@@ -36,6 +36,7 @@ YAML::Node parseDocument(const std::string& text, const std::string& source);
 /// Where a document uses an alias (*name): yaml-cpp's node there is the anchor's own, with the anchor's marks.
 struct AliasUse {
   std::string path;         ///< the alias's place, as the validator names paths (child nodes without 'children')
+  std::vector<std::string> segments;  ///< the alias's place in the document: keys and list indices, 'children' kept
   YAML::Mark mark;          ///< where *name is written
   std::string anchor;       ///< the anchor's name
   std::string anchor_path;  ///< the anchored value's place
