@@ -214,7 +214,7 @@ TEST_CASE("a run writes log.csv and summary.json that agree with a direct simula
   std::filesystem::remove_all(out);
 }
 
-TEST_CASE("--set below a YAML alias changes that place only, below its anchor every place", "[config][errors]") {
+TEST_CASE("a --set below a YAML alias changes that place only, below its anchor every place", "[config][errors]") {
   const std::string yaml = "robot:\n  urdf: " + kPanda + "\ntree:\n  hand:\n    type: map/link_point\n"
                            "    params: {link: panda_hand_tcp}\n    children:\n"
                            "      reach: {type: rmp/spring_damper, params: &gains {goal: [0.45, 0.25, 0.35], k_p: 25, "
