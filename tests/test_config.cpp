@@ -224,17 +224,17 @@ TEST_CASE("a --set below a YAML alias changes that place only, below its anchor 
   // At the alias: reach2 gets its own copy; reach keeps k_p = 25 (yaml-cpp's one shared node changed both before).
   CHECK(errorsOf(yaml, {"tree.hand.reach2.params.k_p=-1"}) ==
         "--set tree.hand.reach2.params.k_p=-1: error: /tree/hand/reach2 (rmp/spring_damper): parameter 'k_p' must be "
-        "> 0; got -1, expected a number > 0\n1 error");
+        "> 0; got -1, expected a number > 0");
   // Two sets in the alias: the second lands in the copy the first made.
   CHECK(errorsOf(yaml, {"tree.hand.reach2.params.k_p=30", "tree.hand.reach2.params.k_d=-2"}) ==
         "--set tree.hand.reach2.params.k_d=-2: error: /tree/hand/reach2 (rmp/spring_damper): parameter 'k_d' must be "
-        ">= 0; got -2, expected a number >= 0\n1 error");
+        ">= 0; got -2, expected a number >= 0");
   // At the anchor: as an edit of the file would, every place that uses it changes; the alias's error at the alias.
   CHECK(errorsOf(yaml, {"tree.hand.reach.params.k_p=-1"}) ==
-        "test.yaml:9:49: error: /tree/hand/reach2 (rmp/spring_damper): parameter 'k_p' must be > 0; got -1, expected a "
-        "number > 0\n  note: through the alias *gains: the value is the anchor &gains (test.yaml:8:48)'s, as a --set "
-        "changed it\n--set tree.hand.reach.params.k_p=-1: error: /tree/hand/reach (rmp/spring_damper): parameter "
-        "'k_p' must be > 0; got -1, expected a number > 0\n2 errors");
+        "--set tree.hand.reach.params.k_p=-1: error: /tree/hand/reach (rmp/spring_damper): parameter 'k_p' must be > 0; "
+        "got -1, expected a number > 0\n--set tree.hand.reach.params.k_p=-1: error: /tree/hand/reach2 "
+        "(rmp/spring_damper): parameter 'k_p' must be > 0; got -1, expected a number > 0\n  note: reached through the "
+        "alias *gains at test.yaml:9:49 (tree.hand.reach2.params), whose anchor the --set changed");
 }
 
 TEST_CASE("a plugin whose createWorkspace() throws is a configuration error at its node", "[config][errors]") {

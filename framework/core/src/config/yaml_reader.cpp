@@ -198,11 +198,20 @@ YamlReader::YamlReader(std::string source, std::string base_dir,
                        std::vector<std::pair<std::string, std::string>> overrides)
     : source_(std::move(source)), base_dir_(std::move(base_dir)), overrides_(std::move(overrides)) {}
 
-std::string YamlReader::locate(const YAML::Node& node, const std::string& yaml_path) const {
+const std::string* YamlReader::overrideAt(const std::string& yaml_path) const {
   for (const auto& [path, expression] : overrides_)
-    if (yaml_path == path || yaml_path.rfind(path + ".", 0) == 0) return "--set " + expression;
-  // Through an alias yaml-cpp's node is the anchor's, with the anchor's place: point at the alias instead.
+    if (under(yaml_path, path)) return &expression;
+  return nullptr;
+}
+
+std::string YamlReader::locate(const YAML::Node& node, const std::string& yaml_path) const {
+  if (const std::string* expression = overrideAt(yaml_path)) return "--set " + *expression;
+  // Through an alias yaml-cpp's node is the anchor's, with the anchor's place: point at the alias instead, or at the
+  // --set that changed the anchor's value.
   const AliasUse* alias = aliasHolding(aliases_, yaml_path);
+  if (alias != nullptr)
+    if (const std::string* expression = overrideAt(alias->anchor_path + yaml_path.substr(alias->path.size())))
+      return "--set " + *expression;
   const YAML::Mark mark = alias ? alias->mark : node.Mark();
   if (mark.line < 0) return source_;
   return source_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
@@ -211,14 +220,16 @@ std::string YamlReader::locate(const YAML::Node& node, const std::string& yaml_p
 void YamlReader::error(const YAML::Node& at, const std::string& yaml_path, const std::string& path,
                        const std::string& plugin, const std::string& message, std::vector<std::string> notes) {
   const std::string location = locate(at, yaml_path);
-  if (const AliasUse* alias = aliasHolding(aliases_, yaml_path); alias && location.rfind("--set ", 0) != 0) {
+  if (const AliasUse* alias = aliasHolding(aliases_, yaml_path); alias && !overrideAt(yaml_path)) {
     auto place = [&](const YAML::Mark& mark) {
       return source_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
     };
     const std::string anchor = "the anchor &" + alias->anchor + " (" + place(alias->anchor_mark) + ")";
-    notes.push_back("through the alias *" + alias->anchor + ": " +
-                    (at.Mark().line >= 0 ? "the value is written at " + place(at.Mark()) + ", under " + anchor
-                                         : "the value is " + anchor + "'s, as a --set changed it"));
+    notes.push_back(location.rfind("--set ", 0) == 0
+                        ? "reached through the alias *" + alias->anchor + " at " + place(alias->mark) + " (" +
+                              alias->path + "), whose anchor the --set changed"
+                        : "through the alias *" + alias->anchor + ": the value is written at " + place(at.Mark()) +
+                              ", under " + anchor);
   }
   diagnostics.push_back(Diagnostic{location, path, plugin, message, std::move(notes)});
 }

@@ -91,6 +91,9 @@ class YamlReader {
                                           const std::string& path, const std::string& plugin, const std::string& what);
   std::optional<ParamValue> convertList(const YAML::Node& value, const ParamSpec& spec, const std::string& yaml_path,
                                         const std::string& path, const std::string& plugin, const std::string& what);
+  /// The --set expression that put the value at yaml_path there, or null.
+  const std::string* overrideAt(const std::string& yaml_path) const;
+
   std::vector<AliasUse> aliases_;
   std::string source_;
   std::string base_dir_;
