@@ -1,7 +1,11 @@
 #include "config/yaml_reader.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -252,6 +256,23 @@ std::vector<std::string> keyNotes(const std::string& key, const std::vector<std:
   return notes;
 }
 
+/// Whether a scalar is written as a number that does not fit: beyond a double (1e400) or, for an integer, beyond a
+/// 64-bit integer; such a value is "out of range", not of the wrong type.
+bool outOfRange(const YAML::Node& node, bool integer) {
+  if (!node.IsScalar() || node.Scalar().empty()) return false;
+  const std::string& text = node.Scalar();
+  const char* end = text.data() + text.size();
+  if (integer) {
+    long long parsed = 0;
+    const auto [ptr, problem] = std::from_chars(text.data() + (text[0] == '+' ? 1 : 0), end, parsed);
+    return ptr == end && problem == std::errc::result_out_of_range;
+  }
+  char* stop = nullptr;
+  errno = 0;
+  const double parsed = std::strtod(text.c_str(), &stop);
+  return stop == end && errno == ERANGE && std::isinf(parsed);
+}
+
 bool scalarNumber(const YAML::Node& node, double* out) {
   if (!node.IsScalar()) return false;
   try {
@@ -319,8 +340,8 @@ std::optional<ParamValue> YamlReader::convertVector(const YAML::Node& value, con
     double number = 0;
     if (!scalarNumber(value[i], &number)) {
       error(value[i], yaml_path + "." + std::to_string(i), path, plugin,
-            what + " entry " + std::to_string(i) + " is not a number; got " + describeFound(value[i]) + ", expected " +
-                spec.expected());
+            what + " entry " + std::to_string(i) + (outOfRange(value[i], false) ? " is out of range" : " is not a number") +
+                "; got " + describeFound(value[i]) + ", expected " + spec.expected());
       return std::nullopt;
     }
     numbers.push_back(number);
@@ -371,8 +392,11 @@ std::optional<ParamValue> YamlReader::convert(const YAML::Node& value, const Par
       : spec.type() == ParamType::List ? convertList(value, spec, yaml_path, path, plugin, what)
                                        : convertScalar(value, spec);
   if (!result) {
+    const bool number = spec.type() == ParamType::Number || spec.type() == ParamType::Integer;
+    const char* problem = number && outOfRange(value, spec.type() == ParamType::Integer) ? " is out of range"
+                                                                                         : " has the wrong type";
     if (!sequence_type)
-      error(value, yaml_path, path, plugin, what + " has the wrong type; got " + describeFound(value) + ", expected " +
+      error(value, yaml_path, path, plugin, what + problem + "; got " + describeFound(value) + ", expected " +
                                                 spec.expected());
     return std::nullopt;
   }
