@@ -40,7 +40,7 @@ TEST_CASE("random worlds: seeded runs pass every check, and a seed rerun alone g
   // with every pair kept, the default since, every seed must pass.
   RandomWorldsOptions options;
   options.seed = 1;
-  options.runs = test::sampleCount(6, 2);
+  options.runs = test::sampleCount(6, 1);  // the sanitizer pass: one world (each takes about 20 s there)
   options.jobs = 2;
   const std::vector<RunRecord> records = runRandomWorlds(options);
   REQUIRE(static_cast<int>(records.size()) == options.runs);
@@ -59,13 +59,16 @@ TEST_CASE("random worlds: seeded runs pass every check, and a seed rerun alone g
 
 TEST_CASE("random worlds without avoidance: penetrations are found, each with its seed and the command that reruns it",
           "[campaign]") {
-  const Outcome outcome = runMain({"random-worlds", "--runs", "2", "--seed", "3", "--without-avoidance"});
+  const Outcome outcome =
+      runMain({"random-worlds", "--runs", test::sampleCount(2, 1) == 2 ? "2" : "1", "--seed", "3", "--without-avoidance"});
   INFO(outcome.out << outcome.err);
   CHECK(outcome.exit_code == 1);
   CHECK_THAT(outcome.out, Catch::Contains("FAIL seed 3: penetration: -"));
   CHECK_THAT(outcome.out, Catch::Contains("\n  rerun: rmpkit_campaign random-worlds --runs 1 --seed 3 --without-avoidance\n"));
   CHECK_THAT(outcome.out, Catch::Contains("result:                   FAIL ("));
-  // The same through --set, which reaches every run and its rerun command.
+  // The same through --set, which reaches every run and its rerun command (the plain pass only: without avoidance
+  // every step measures many overlapping pairs, about 45 s a run under the sanitizers).
+  if (test::sampleCount(1, 0) == 0) return;
   const Outcome by_set = runMain({"random-worlds", "--runs", "1", "--seed", "3", "--set", "tree.collision.avoid.weight=0"});
   CHECK(by_set.exit_code == 1);
   CHECK_THAT(by_set.out, Catch::Contains("FAIL seed 3: penetration: -"));
