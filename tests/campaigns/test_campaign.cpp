@@ -50,7 +50,9 @@ TEST_CASE("random worlds: seeded runs pass every check, and a seed rerun alone g
     CHECK(record.obstacles >= 5);
     CHECK(record.min_world_clearance < 0.3);  // the obstacles are near the path: some come within the radius
   }
-  // Records are in seed order whatever thread ran them, and one seed alone repeats its run bit for bit.
+  // Records are in seed order whatever thread ran them, and one seed alone repeats its run bit for bit (the plain pass
+  // only: a run takes about 50 s under the sanitizers, and the rerun adds no code path).
+  if (test::sampleCount(1, 0) == 0) return;
   const RunRecord alone = runRandomWorld(records.back().seed, true);
   CHECK(alone.checksum == records.back().checksum);
   CHECK(alone.min_clearance == records.back().min_clearance);
