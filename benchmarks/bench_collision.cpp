@@ -89,9 +89,9 @@ double exactShare(const MapReporting& map) {
   return semicolon == std::string::npos ? 0.0 : std::stod(head.substr(semicolon + 2)) / pairs;
 }
 
-/// map/collision's evaluate() alone on the probe, kinematics computed once outside the loop.
-void pairCost(benchmark::State& state, const std::string& body, const std::string& obstacle) {
-  const Configuration e = bench::loadConfigurationText(probeConfig(body, obstacle));
+/// Times /tree/collision's evaluate() alone at the configuration's q0 (6-DoF probe, ẏ = 0.3 each), kinematics
+/// computed once outside the loop; returns the last rows x (m).
+Eigen::VectorXd timeCollisionMap(benchmark::State& state, const Configuration& e) {
   const NodeId id = *e.tree->findNode("/tree/collision");
   const TaskMap& map = *e.tree->node(id).map;
   Kinematics kinematics(*e.robot);
@@ -107,11 +107,19 @@ void pairCost(benchmark::State& state, const std::string& body, const std::strin
     benchmark::DoNotOptimize(map.evaluate(in, out, workspace.get()));
     benchmark::DoNotOptimize(J.data());
   }
+  return x;
+}
+
+/// map/collision's evaluate() alone on the probe, kinematics computed once outside the loop.
+void pairCost(benchmark::State& state, const std::string& body, const std::string& obstacle) {
+  const Configuration e = bench::loadConfigurationText(probeConfig(body, obstacle));
+  const Eigen::VectorXd x = timeCollisionMap(state, e);
+  const auto m = static_cast<int>(x.size());
   int active = 0;
   for (int r = 0; r < m; ++r) active += x[r] < 0.3 ? 1 : 0;
   state.counters["pairs_within_radius"] = active;
   state.counters["min_distance_m"] = x.minCoeff();
-  state.counters["exact_share"] = exactShare(*e.tree->node(id).reporting);
+  state.counters["exact_share"] = exactShare(*e.tree->node(*e.tree->findNode("/tree/collision")).reporting);
   state.counters["per_pair"] = benchmark::Counter(m, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
@@ -256,21 +264,8 @@ void meshOrHull(benchmark::State& state, const std::string& body, const std::str
        << "    params: {self_collision: false, max_active_pairs: 8}\n"
        << "    children: {avoid: {type: rmp/collision_avoidance}}\nsimulation: {duration: 1}\n";
   const Configuration e = bench::loadConfigurationText(text.str());
-  const NodeId id = *e.tree->findNode("/tree/collision");
-  const TaskMap& map = *e.tree->node(id).map;
-  Kinematics kinematics(*e.robot);
-  const Eigen::VectorXd q = e.q0, v = Eigen::VectorXd::Constant(6, 0.3);
-  kinematics.update(q, v);
-  auto workspace = map.createWorkspace(e.tree->parentSpace(RmpTree::root()));
-  const int m = map.dim();
-  Eigen::VectorXd x(m), xd(m), jdot(m);
-  Eigen::MatrixXd J(m, 6);
-  const TaskMapInput in{q, v, &kinematics, 0.0};
-  for (auto _ : state) {
-    TaskMapOutput out{x, xd, J, jdot};
-    benchmark::DoNotOptimize(map.evaluate(in, out, workspace.get()));
-    benchmark::DoNotOptimize(J.data());
-  }
+  const Eigen::VectorXd x = timeCollisionMap(state, e);
+  const auto m = static_cast<int>(x.size());
   state.counters["triangles"] = triangles;
   state.counters["min_distance_m"] = x.minCoeff();
   state.counters["per_pair"] = benchmark::Counter(m, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
