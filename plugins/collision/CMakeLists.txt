@@ -4,7 +4,7 @@
 find_package(fcl 0.7 REQUIRED)
 find_package(Qhull REQUIRED)  # libqhull-dev: the convex hulls of mesh bodies (solid_mesh.cpp, reentrant libqhull_r)
 add_library(rmpkit_collision_map STATIC
-  geometry.cpp support_distance.cpp solid_mesh.cpp fcl_distance.cpp collision_bodies.cpp pair_planning.cpp collision_map.cpp collision_evaluation.cpp)
+  geometry.cpp support_distance.cpp polytope_distance.cpp solid_mesh.cpp fcl_distance.cpp collision_bodies.cpp pair_planning.cpp collision_map.cpp collision_evaluation.cpp)
 set_target_properties(rmpkit_collision_map PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(rmpkit_collision_map PUBLIC rmpkit::core PRIVATE fcl Qhull::qhull_r)
@@ -12,7 +12,7 @@ target_include_directories(rmpkit_collision_map PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 
 rmpkit_add_plugin(collision
   SOURCES plugin.cpp
-  TESTS test_collision.cpp test_collision_loop.cpp test_fcl_distance.cpp test_solid_meshes.cpp test_pair_planning.cpp test_package_meshes.cpp test_support_distance.cpp
+  TESTS test_collision.cpp test_collision_loop.cpp test_fcl_distance.cpp test_solid_meshes.cpp test_pair_planning.cpp test_package_meshes.cpp test_support_distance.cpp test_polytope_distance.cpp
   LINK_LIBRARIES rmpkit_collision_map)
 if(TARGET test_collision)
   target_link_libraries(test_collision PRIVATE rmpkit_collision_map)

@@ -14,6 +14,7 @@
 // boxBox2, or GJK then an EPA kept in FclScratch) into a contact vector reserved in FclScratch.
 // fclDistanceReference keeps the top-level calls, for the tests that compare the two.
 #include "fcl_distance.hpp"
+#include "polytope_distance.hpp"
 #include "support_distance.hpp"
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -61,6 +62,11 @@ struct FclObject::Impl {
   double radius = 0.0;                   ///< a sphere's or capsule's radius (m)
   double half_length = 0.0;              ///< a capsule's half length (m)
   bool capsule = false;                  ///< a capsule: against a hull it goes by its core (capsuleHullDistance)
+  std::shared_ptr<const Polytope> polytope;  ///< a box's or a hull's, for overlaps by the separating-axis test
+  std::shared_ptr<const TriangleMesh> triangles;  ///< a mesh kept as triangles: its triangles (else null)
+  std::vector<unsigned char> rim;                 ///< and per triangle its edges on the mesh's rim (rimEdges)
+  Eigen::Vector3d bound_centre = Eigen::Vector3d::Zero();  ///< a bounding sphere's centre in the shape frame (m)
+  double bound_radius = 0.0;                               ///< and its radius (m)
 };
 
 struct FclScratch::Impl {
@@ -96,6 +102,7 @@ FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
         impl_->geometry = std::make_shared<fcl::Convexd>(vertices, static_cast<int>(shape.hull->triangles.size()),
                                                          std::shared_ptr<const std::vector<int>>(faces));
         impl_->hull = shape.hull;
+        impl_->polytope = std::make_shared<const Polytope>(hullPolytope(*shape.hull));
         for (const auto& v : *vertices) impl_->probe += v / static_cast<double>(vertices->size());
         fcl::fit(vertices->data(), static_cast<int>(vertices->size()), impl_->local_bv);
         break;
@@ -115,6 +122,8 @@ FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
       model->endModel();
       impl_->geometry = model;
       impl_->is_mesh = true;
+      impl_->triangles = shape.mesh;
+      impl_->rim = rimEdges(*shape.mesh);
       break;
     }
     case Shape::Kind::Plane: throw Error("a half-space is handled without FCL");
@@ -128,6 +137,12 @@ FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
     case Shape::Kind::Box: fcl::computeBV(static_cast<const fcl::Boxd&>(*impl_->geometry), identity, impl_->local_bv); break;
     default: break;
   }
+  if (shape.kind == Shape::Kind::Box) impl_->polytope = std::make_shared<const Polytope>(boxPolytope(shape.half_size));
+  impl_->bound_centre = impl_->probe;
+  for (const auto& v : impl_->polytope ? impl_->polytope->vertices : std::vector<Eigen::Vector3d>())
+    impl_->bound_radius = std::max(impl_->bound_radius, (v - impl_->probe).norm());
+  if (shape.kind == Shape::Kind::Capsule) impl_->bound_radius = shape.half_length + shape.radius;
+  if (shape.kind == Shape::Kind::Cylinder) impl_->bound_radius = std::hypot(shape.radius, shape.half_length);
   if (shape.kind == Shape::Kind::Capsule) {
     impl_->capsule = true;
     impl_->radius = shape.radius;
@@ -420,6 +435,67 @@ bool whollyInside(const FclObject::Impl& mesh, const Pose& pose_mesh, const Eige
   return mesh.mesh && insideClosedMesh(*mesh.mesh, mesh.low, mesh.high, pose_mesh.R.transpose() * (probe - pose_mesh.t));
 }
 
+/// A capsule's core against one triangle (world points of the core q0, q1 and of the triangle, as a view at the
+/// mesh's pose): the capsule's signed distance to it (the core's overlap, or its distance apart, less the radius),
+/// capsule as a, the triangle as b; false when the capsule is clear of it.
+bool capsuleTriangle(const Eigen::Vector3d& q0, const Eigen::Vector3d& q1, double radius, const SmallPolytope& triangle,
+                     unsigned rim, const Pose& pose_mesh, PairGeometry& g) {
+  const Pose identity{Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()};
+  const SmallPolytope core = segmentPolytope(q0, q1);
+  if (!polytopeOverlap(core.view(identity), triangle.view(pose_mesh), g, rim)) {
+    const Eigen::Vector3d l0 = pose_mesh.R.transpose() * (q0 - pose_mesh.t), l1 = pose_mesh.R.transpose() * (q1 - pose_mesh.t);
+    Eigen::Vector3d on_core, on_triangle;
+    const double apart = segmentTriangleApart(l0, l1, triangle.vertices[0], triangle.vertices[1], triangle.vertices[2],
+                                              on_core, on_triangle);
+    if (apart >= radius || apart <= 1e-12) return false;
+    g.distance = apart;
+    g.normal = pose_mesh.R * (on_core - on_triangle) / apart;
+    g.c_a = g.witness_a = pose_mesh.transformPoint(on_core);
+    g.c_b = g.witness_b = pose_mesh.transformPoint(on_triangle);
+  }
+  g.distance -= radius;
+  g.witness_a = g.c_a - radius * g.normal;
+  return true;
+}
+
+/// A box, hull or capsule (other) cutting a mesh kept as triangles: the deepest of the triangles it overlaps, by
+/// the separating-axis test per triangle (polytopeOverlap; a capsule by its core, capsuleTriangle), with that
+/// triangle's direction, other as a: through the triangle's plane, or off it over the mesh's rim (rimEdges; an edge
+/// between two triangles is no way out). Only the triangles whose bounding box meets other's bounding sphere are tested.
+/// False for another kind (a cylinder: no depth here) or when no triangle overlaps (touching). No allocation.
+bool meshOverlap(const FclObject::Impl& mesh, const Pose& pose_mesh, const FclObject::Impl& other,
+                 const Pose& pose_other, PairGeometry& out) {
+  if (!other.polytope && !other.capsule) return false;
+  const Eigen::Vector3d centre = pose_mesh.R.transpose() * (pose_other.transformPoint(other.bound_centre) - pose_mesh.t);
+  const Eigen::Vector3d axis = other.half_length * pose_other.R.col(2);
+  PairGeometry g, deepest;
+  deepest.distance = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < mesh.triangles->triangles.size(); ++f) {
+    const auto& t = mesh.triangles->triangles[f];
+    const Eigen::Vector3d& v0 = mesh.triangles->vertices[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3d& v1 = mesh.triangles->vertices[static_cast<std::size_t>(t[1])];
+    const Eigen::Vector3d& v2 = mesh.triangles->vertices[static_cast<std::size_t>(t[2])];
+    const Eigen::Vector3d low = v0.cwiseMin(v1).cwiseMin(v2), high = v0.cwiseMax(v1).cwiseMax(v2);
+    if ((centre - centre.cwiseMax(low).cwiseMin(high)).norm() > other.bound_radius) continue;
+    const SmallPolytope triangle = trianglePolytope(v0, v1, v2);
+    const bool cut = other.capsule
+                         ? capsuleTriangle(pose_other.t - axis, pose_other.t + axis, other.radius, triangle, mesh.rim[f],
+                                           pose_mesh, g)
+                         : polytopeOverlap(viewOf(*other.polytope, pose_other), triangle.view(pose_mesh), g, mesh.rim[f]);
+    if (cut && g.distance < deepest.distance) deepest = g;
+  }
+  if (!(deepest.distance <= 0.0)) return false;
+  out = deepest;
+  return true;
+}
+
+/// PairGeometry with a and b exchanged: the normal turned, the points swapped.
+void swapSides(PairGeometry& g) {
+  g.normal = -g.normal;
+  std::swap(g.c_a, g.c_b);
+  std::swap(g.witness_a, g.witness_b);
+}
+
 bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pose& pose_b, FclScratch& scratch,
            PairGeometry& out, bool reference) {
   auto& s = scratch.impl();
@@ -454,12 +530,26 @@ bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pos
   const FclObject& second = swap ? a : b;
   const double d = fclSeparation(first, transform(pose_first), second, transform(pose_second), s, reference);
   if (mesh && d <= 0.0) {
+    // A mesh cut by a box, hull or capsule: the deepest triangle's overlap; else (a cylinder, another mesh, or
+    // touching) FCL's 0 with the last normal.
+    if (!(a.impl().is_mesh && b.impl().is_mesh)) {
+      const bool mesh_is_a = a.impl().is_mesh;
+      if (meshOverlap(mesh_is_a ? a.impl() : b.impl(), mesh_is_a ? pose_a : pose_b, mesh_is_a ? b.impl() : a.impl(),
+                      mesh_is_a ? pose_b : pose_a, out)) {
+        if (mesh_is_a) swapSides(out);
+        return true;
+      }
+    }
     out.distance = 0.0;
     out.c_a = out.witness_a = pose_a.t;
     out.c_b = out.witness_b = pose_b.t;
     return false;
   }
   if (d < 0.0) {
+    // Two polytopes (a box or hull and a hull): exact by the separating-axis test, not FCL's EPA.
+    if (a.impl().polytope && b.impl().polytope &&
+        polytopeOverlap(viewOf(*a.impl().polytope, pose_a), viewOf(*b.impl().polytope, pose_b), out))
+      return true;
     overlapGeometry(a, pose_a, b, pose_b, s, reference, out);
     return true;
   }

@@ -86,13 +86,37 @@ ConvexHull convexHull(const TriangleMesh& mesh) {
   return runQhull(points);
 }
 
-bool isClosedMesh(const TriangleMesh& mesh) {
+namespace {
+/// Per vertex, one id per distinct coordinate triple (vertices at equal coordinates welded).
+std::vector<int> weldedIds(const TriangleMesh& mesh) {
   std::map<std::array<double, 3>, int> welded;
   std::vector<int> id(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const auto& v = mesh.vertices[i];
     id[i] = welded.emplace(std::array<double, 3>{v.x(), v.y(), v.z()}, static_cast<int>(welded.size())).first->second;
   }
+  return id;
+}
+}  // namespace
+
+std::vector<unsigned char> rimEdges(const TriangleMesh& mesh) {
+  const std::vector<int> id = weldedIds(mesh);
+  std::map<std::pair<int, int>, int> uses;  // an undirected edge (lower id, higher) → how many triangles have it
+  auto key = [&](const std::array<int, 3>& t, int k) {
+    const int i = id[t[k]], j = id[t[(k + 1) % 3]];
+    return std::make_pair(std::min(i, j), std::max(i, j));
+  };
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++uses[key(t, k)];
+  std::vector<unsigned char> rim(mesh.triangles.size(), 0);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (uses[key(mesh.triangles[f], k)] == 1) rim[f] |= static_cast<unsigned char>(1u << k);
+  return rim;
+}
+
+bool isClosedMesh(const TriangleMesh& mesh) {
+  const std::vector<int> id = weldedIds(mesh);
   std::map<std::pair<int, int>, int> directed;  // (from, to) → how many triangles run along it that way
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) ++directed[{id[t[k]], id[t[(k + 1) % 3]]}];

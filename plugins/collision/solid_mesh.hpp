@@ -26,6 +26,11 @@ ConvexHull convexHull(const TriangleMesh& mesh);
 /// triangles that run along it in opposite directions (an oriented 2-manifold edge set, so inside is defined).
 bool isClosedMesh(const TriangleMesh& mesh);
 
+/// Per triangle, which of its edges (bit k: from vertex k to k + 1) lie on the mesh's rim: no other triangle has
+/// that edge once vertices at equal coordinates are welded. A body can leave a mesh over its rim, not over an
+/// edge between two of its triangles.
+std::vector<unsigned char> rimEdges(const TriangleMesh& mesh);
+
 /// Generalized winding number of the mesh around p (mesh frame, m): Σ Ω_t / 4π over its triangles, Ω_t the signed
 /// solid angle of triangle t seen from p (Van Oosterom–Strackee). ±1 inside a closed mesh, 0 outside. No allocation.
 double windingNumber(const TriangleMesh& mesh, const Eigen::Vector3d& p);

@@ -134,8 +134,9 @@ bool sameAsReference(const Side& a, const Pose& pa, const Side& b, const Pose& p
   const bool same = ok == ok_reference && std::abs(g.distance - r.distance) <= tolerance &&
                     (g.witness_a - r.witness_a).lpNorm<Eigen::Infinity>() <= tolerance &&
                     (g.witness_b - r.witness_b).lpNorm<Eigen::Infinity>() <= tolerance &&
-                    (g.normal - r.normal).lpNorm<Eigen::Infinity>() <= tolerance && g.c_a == g.witness_a &&
-                    g.c_b == g.witness_b && r.c_a == r.witness_a && r.c_b == r.witness_b;
+                    (g.normal - r.normal).lpNorm<Eigen::Infinity>() <= tolerance &&
+                    (g.c_a - r.c_a).lpNorm<Eigen::Infinity>() <= tolerance &&
+                    (g.c_b - r.c_b).lpNorm<Eigen::Infinity>() <= tolerance;
   // A sphere against a mesh goes by its centre here (fcl_distance.cpp), another computation than FCL's: equal
   // within the tolerance, not bit for bit. Every other pair runs FCL's own algorithm.
   const bool by_centre = mesh && (a.shape.kind == Shape::Kind::Sphere || b.shape.kind == Shape::Kind::Sphere);
@@ -303,6 +304,8 @@ TEST_CASE("FCL queries allocate nothing: every pair kind, separated and overlapp
         CHECK(allocations == 0);
       }
     }
-  CHECK(overlaps == 16);  // every pair of primitives went to the collision query (a mesh pair does not)
+  // Every pair of primitives but box-box went to the collision query (a mesh pair does not; two boxes, as
+  // polytopes, go by the separating-axis test: two witnesses d n apart).
+  CHECK(overlaps == 15);
 }
 
