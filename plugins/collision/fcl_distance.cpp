@@ -23,6 +23,7 @@
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/geometry/shape/triangle_p.h>
 #include <fcl/geometry/shape/utility.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/math/bv/utility.h>
@@ -143,6 +144,7 @@ FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
     impl_->bound_radius = std::max(impl_->bound_radius, (v - impl_->probe).norm());
   if (shape.kind == Shape::Kind::Capsule) impl_->bound_radius = shape.half_length + shape.radius;
   if (shape.kind == Shape::Kind::Cylinder) impl_->bound_radius = std::hypot(shape.radius, shape.half_length);
+  if (shape.kind == Shape::Kind::Cylinder) impl_->radius = shape.radius, impl_->half_length = shape.half_length;
   if (shape.kind == Shape::Kind::Capsule) {
     impl_->capsule = true;
     impl_->radius = shape.radius;
@@ -458,14 +460,79 @@ bool capsuleTriangle(const Eigen::Vector3d& q0, const Eigen::Vector3d& q1, doubl
   return true;
 }
 
-/// A box, hull or capsule (other) cutting a mesh kept as triangles: the deepest of the triangles it overlaps, by
-/// the separating-axis test per triangle (polytopeOverlap; a capsule by its core, capsuleTriangle), with that
+/// max over the cylinder of m·p (world direction m, unit): m·c + h |m·a| + r |m × a|, and the point that attains it
+/// (the middle of a tied cap or side).
+double cylinderSupport(const FclObject::Impl& cylinder, const Pose& pose, const Eigen::Vector3d& m, Eigen::Vector3d& point) {
+  const Eigen::Vector3d axis = pose.R.col(2);
+  const double along = m.dot(axis);
+  const Eigen::Vector3d across = m - along * axis;
+  const double side = across.norm();
+  point = pose.t;
+  if (std::abs(along) > 1e-12) point += (along > 0 ? 1.0 : -1.0) * cylinder.half_length * axis;
+  if (side > 1e-12) point += cylinder.radius * across / side;
+  return m.dot(pose.t) + cylinder.half_length * std::abs(along) + cylinder.radius * side;
+}
+
+/// Whether a cylinder and the triangle t (world) intersect: FCL's GJK on their Minkowski difference, its yes or no
+/// (no EPA). No allocation.
+bool cylinderCutsTriangle(const FclObject::Impl& cylinder, const fcl::Transform3d& tf, const Eigen::Vector3d (&t)[3]) {
+  const fcl::TriangleP<double> triangle(t[0], t[1], t[2]);
+  fcl::detail::MinkowskiDiff<double> shape;
+  shape.shapes[0] = static_cast<const fcl::ShapeBased*>(cylinder.geometry.get());
+  shape.shapes[1] = &triangle;
+  shape.toshape1.noalias() = tf.linear();  // the triangle's frame is the world
+  shape.toshape0 = tf.inverse(Eigen::Isometry);
+  const Solver solver;
+  fcl::detail::GJK<double> gjk(solver.gjk_max_iterations, solver.gjk_tolerance);
+  return gjk.evaluate(shape, Eigen::Vector3d(1, 0, 0)) == fcl::detail::GJK<double>::Inside;
+}
+
+/// A cylinder (a) cutting triangle t (world, of the mesh b): the best of f(n) = −h_cyl(−n) − max_t n·v through the
+/// triangle's plane (n = ±its normal) and, over each of its rim edges (bit k of rim), along the plane's outward normal
+/// of that edge; contact points the cylinder's deepest point along −n and its foot. A bound of the triangle's depth
+/// (no curved candidates), exact through the plane. False where GJK finds them apart.
+bool cylinderTriangle(const FclObject::Impl& cylinder, const Pose& pose, const fcl::Transform3d& tf,
+                      const Eigen::Vector3d (&t)[3], unsigned rim, PairGeometry& g) {
+  if (!cylinderCutsTriangle(cylinder, tf, t)) return false;
+  const Eigen::Vector3d normal = (t[1] - t[0]).cross(t[2] - t[0]).normalized();
+  double best = -std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best_n = normal;
+  auto consider = [&](const Eigen::Vector3d& n) {
+    Eigen::Vector3d point;
+    const double f = -cylinderSupport(cylinder, pose, -n, point) - std::max({n.dot(t[0]), n.dot(t[1]), n.dot(t[2])});
+    if (f > best) best = f, best_n = n;
+  };
+  consider(normal);
+  consider(-normal);
+  for (int k = 0; k < 3; ++k) {
+    if (!(rim >> k & 1u)) continue;
+    Eigen::Vector3d out = (t[(k + 1) % 3] - t[k]).cross(normal).normalized();
+    if (out.dot(t[(k + 2) % 3] - t[k]) > 0.0) out = -out;
+    consider(out);
+  }
+  cylinderSupport(cylinder, pose, -best_n, g.c_a);
+  g.distance = best;
+  g.normal = best_n;
+  g.c_b = g.c_a - best * best_n;
+  g.witness_a = g.c_a;
+  g.witness_b = g.c_b;
+  g.H.setZero();
+  g.free_count = 0;
+  g.exact = false;
+  return true;
+}
+
+/// A box, hull, capsule or cylinder (other) cutting a mesh kept as triangles: the deepest of the triangles it overlaps,
+/// by the separating-axis test per triangle (polytopeOverlap; a capsule by its core, capsuleTriangle; a cylinder by
+/// cylinderTriangle), with that
 /// triangle's direction, other as a: through the triangle's plane, or off it over the mesh's rim (rimEdges; an edge
 /// between two triangles is no way out). Only the triangles whose bounding box meets other's bounding sphere are tested.
-/// False for another kind (a cylinder: no depth here) or when no triangle overlaps (touching). No allocation.
+/// False for another kind (a sphere goes elsewhere) or when no triangle overlaps (touching). No allocation.
 bool meshOverlap(const FclObject::Impl& mesh, const Pose& pose_mesh, const FclObject::Impl& other,
                  const Pose& pose_other, PairGeometry& out) {
-  if (!other.polytope && !other.capsule) return false;
+  const bool cylinder = other.kind == Shape::Kind::Cylinder;
+  if (!other.polytope && !other.capsule && !cylinder) return false;
+  const fcl::Transform3d tf_other = transform(pose_other);
   const Eigen::Vector3d centre = pose_mesh.R.transpose() * (pose_other.transformPoint(other.bound_centre) - pose_mesh.t);
   const Eigen::Vector3d axis = other.half_length * pose_other.R.col(2);
   PairGeometry g, deepest;
@@ -477,6 +544,11 @@ bool meshOverlap(const FclObject::Impl& mesh, const Pose& pose_mesh, const FclOb
     const Eigen::Vector3d& v2 = mesh.triangles->vertices[static_cast<std::size_t>(t[2])];
     const Eigen::Vector3d low = v0.cwiseMin(v1).cwiseMin(v2), high = v0.cwiseMax(v1).cwiseMax(v2);
     if ((centre - centre.cwiseMax(low).cwiseMin(high)).norm() > other.bound_radius) continue;
+    if (cylinder) {
+      const Eigen::Vector3d world[3] = {pose_mesh.transformPoint(v0), pose_mesh.transformPoint(v1), pose_mesh.transformPoint(v2)};
+      if (cylinderTriangle(other, pose_other, tf_other, world, mesh.rim[f], g) && g.distance < deepest.distance) deepest = g;
+      continue;
+    }
     const SmallPolytope triangle = trianglePolytope(v0, v1, v2);
     const bool cut = other.capsule
                          ? capsuleTriangle(pose_other.t - axis, pose_other.t + axis, other.radius, triangle, mesh.rim[f],
@@ -530,7 +602,7 @@ bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pos
   const FclObject& second = swap ? a : b;
   const double d = fclSeparation(first, transform(pose_first), second, transform(pose_second), s, reference);
   if (mesh && d <= 0.0) {
-    // A mesh cut by a box, hull or capsule: the deepest triangle's overlap; else (a cylinder, another mesh, or
+    // A mesh cut by a box, hull, capsule or cylinder: the deepest triangle's overlap; else (another mesh, or
     // touching) FCL's 0 with the last normal.
     if (!(a.impl().is_mesh && b.impl().is_mesh)) {
       const bool mesh_is_a = a.impl().is_mesh;

@@ -35,6 +35,12 @@ Shape capsuleShape(double r, double half_length) {
   return s;
 }
 
+Shape cylinderShape(double r, double half_length) {
+  Shape s = capsuleShape(r, half_length);
+  s.kind = Shape::Kind::Cylinder;
+  return s;
+}
+
 /// A mesh shape of these vertices and triangles, kept as triangles (hull false) or as its hull.
 Shape meshOf(const std::vector<Eigen::Vector3d>& vertices, const std::vector<std::array<int, 3>>& triangles, bool hull) {
   auto mesh = std::make_shared<TriangleMesh>();
@@ -153,12 +159,12 @@ TEST_CASE("two cubes crossing edge on edge overlap by the depth along both edges
   }
 }
 
-TEST_CASE("a box, a hull and a capsule cut by an open mesh read the depth of the deepest triangle and are pushed out", "[collision]") {
+TEST_CASE("a box, a hull, a capsule and a cylinder cut by an open mesh read the depth of the deepest triangle and are pushed out", "[collision]") {
   const Shape sheet = squareSheet();
   const FclObject sheet_object(sheet);
   const Shape box = boxShape(Eigen::Vector3d(0.1, 0.05, 0.08)), cube_hull = cubeMesh(0.05, true);
-  const Shape capsule = capsuleShape(0.02, 0.1);
-  const FclObject box_object(box), hull_object(cube_hull), capsule_object(capsule);
+  const Shape capsule = capsuleShape(0.02, 0.1), cylinder = cylinderShape(0.03, 0.1);
+  const FclObject box_object(box), hull_object(cube_hull), capsule_object(capsule), cylinder_object(cylinder);
   for (const Eigen::Matrix3d& turn : {Eigen::Matrix3d(Eigen::Matrix3d::Identity()), rotation(0.7, {1, 2, 3}), rotation(2.4, {-1, 0.5, 2})}) {
     const Pose sheet_pose{turn, turn * Eigen::Vector3d(0.1, 0.2, 0.0)};
     const Eigen::Vector3d up = turn.col(2);
@@ -195,20 +201,34 @@ TEST_CASE("a box, a hull and a capsule cut by an open mesh read the depth of the
       CHECK((g.normal - up).norm() < 1e-12);
       CHECK(afterPush(capsule_object, at(Eigen::Matrix3d::Identity(), 0.03 + depth), sheet_object, sheet_pose, g, 1e-4) > 0.0);
       CHECK(afterPush(capsule_object, at(Eigen::Matrix3d::Identity(), 0.03 + depth), sheet_object, sheet_pose, g, -1e-4) <= 0.0);
+      // A cylinder (radius 0.03 m) lying on the sheet, its side in by half the depth; standing through it, its lower cap
+      // 0.1 − h below (centre at h); tilted by 0.3 rad about x, its lowest rim point r sin 0.3 + h_c cos 0.3 below.
+      g = fclPair(cylinder_object, at(lying, 0.03 - depth / 2), sheet_object, sheet_pose);
+      CHECK(g.distance == Approx(-depth / 2).margin(1e-12));
+      CHECK((g.normal - up).norm() < 1e-12);
+      g = fclPair(cylinder_object, at(Eigen::Matrix3d::Identity(), 0.1 - depth), sheet_object, sheet_pose);
+      CHECK(g.distance == Approx(-depth).margin(1e-12));
+      CHECK((g.normal - up).norm() < 1e-12);
+      CHECK(afterPush(cylinder_object, at(Eigen::Matrix3d::Identity(), 0.1 - depth), sheet_object, sheet_pose, g, 1e-4) > 0.0);
+      const double low = 0.03 * std::sin(0.3) + 0.1 * std::cos(0.3);
+      g = fclPair(sheet_object, sheet_pose, cylinder_object, at(rotation(0.3, Eigen::Vector3d::UnitX()), low - depth));
+      CHECK(g.distance == Approx(-depth).margin(1e-12));
+      CHECK((g.normal + up).norm() < 1e-12);
     }
   }
 }
 
-TEST_CASE("a mesh cut by a box: the distance's rate along rigid motions is n·(v(c_a) − v(c_b))", "[collision]") {
+TEST_CASE("a mesh cut by a box, a hull or a cylinder: the distance's rate along rigid motions is n·(v(c_a) − v(c_b))", "[collision]") {
   // The fixed-witness Jacobian of map/collision: ḋ = nᵀ(ṗ(c_a) − ṗ(c_b)), ṗ(c) = v + ω × (c − origin), against
   // central differences, for the box moving and for the sheet moving, in generic overlapping states.
   const Shape sheet = squareSheet(), box = boxShape(Eigen::Vector3d(0.1, 0.05, 0.08)), cube_hull = cubeMesh(0.05, true);
-  const FclObject sheet_object(sheet), box_object(box), hull_object(cube_hull);
+  const Shape cylinder = cylinderShape(0.03, 0.1);
+  const FclObject sheet_object(sheet), box_object(box), hull_object(cube_hull), cylinder_object(cylinder);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int checked = 0;
-  for (int trial = 0; trial < 60; ++trial) {
-    const FclObject& body = trial % 2 ? hull_object : box_object;
+  for (int trial = 0; trial < 90; ++trial) {
+    const FclObject& body = trial % 3 == 0 ? box_object : trial % 3 == 1 ? hull_object : cylinder_object;
     const Pose sheet_pose{rotation(u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng))), Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.1};
     Pose pose{rotation(3.0 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng))), Eigen::Vector3d::Zero()};
     pose.t = sheet_pose.transformPoint(Eigen::Vector3d(0.2 * u(rng), 0.2 * u(rng), 0.04 * u(rng)));
@@ -224,17 +244,18 @@ TEST_CASE("a mesh cut by a box: the distance's rate along rigid motions is n·(v
     CHECK((plus - minus) / (2 * h) == Approx(rate).margin(1e-6));
     ++checked;
   }
-  CHECK(checked > 15);
+  CHECK(checked > 25);
 }
 
 TEST_CASE("mesh overlaps by separating axes allocate nothing", "[collision]") {
   const Shape sheet = squareSheet(), box = boxShape(Eigen::Vector3d(0.1, 0.05, 0.08)), cube_hull = cubeMesh(0.05, true);
-  const Shape capsule = capsuleShape(0.02, 0.1);
-  const FclObject sheet_object(sheet), box_object(box), hull_object(cube_hull), capsule_object(capsule);
+  const Shape capsule = capsuleShape(0.02, 0.1), cylinder = cylinderShape(0.03, 0.1);
+  const FclObject sheet_object(sheet), box_object(box), hull_object(cube_hull), capsule_object(capsule),
+      cylinder_object(cylinder);
   FclScratch scratch;
   PairGeometry g;
   const Pose sheet_pose{rotation(0.4, {1, 1, 0}), Eigen::Vector3d(0.0, 0.0, 0.01)};
-  for (const FclObject* other : {&box_object, &hull_object, &capsule_object}) {
+  for (const FclObject* other : {&box_object, &hull_object, &capsule_object, &cylinder_object}) {
     const Pose pose{rotation(0.3, {0, 1, 1}), Eigen::Vector3d(0.05, 0.0, 0.02)};
     fclDistance(*other, pose, sheet_object, sheet_pose, scratch, g);
     REQUIRE(g.distance < 0.0);
