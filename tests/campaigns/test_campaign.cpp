@@ -40,8 +40,9 @@ TEST_CASE("random worlds: seeded runs pass every check, and a seed rerun alone g
   // with every pair kept, the default since, every seed must pass.
   RandomWorldsOptions options;
   options.seed = 1;
-  options.runs = test::sampleCount(6, 1);  // the sanitizer pass: one world (each takes about 20 s there)
+  options.runs = test::sampleCount(6, 1);  // the sanitizer pass: one world, its first 1.5 s (6 s take 80 s there)
   options.jobs = 2;
+  if (test::sampleCount(1, 0) == 0) options.overrides = {"simulation.duration=1.5"};
   const std::vector<RunRecord> records = runRandomWorlds(options);
   REQUIRE(static_cast<int>(records.size()) == options.runs);
   for (const RunRecord& record : records) {
@@ -61,12 +62,16 @@ TEST_CASE("random worlds: seeded runs pass every check, and a seed rerun alone g
 
 TEST_CASE("random worlds without avoidance: penetrations are found, each with its seed and the command that reruns it",
           "[campaign]") {
-  const Outcome outcome =
-      runMain({"random-worlds", "--runs", test::sampleCount(2, 1) == 2 ? "2" : "1", "--seed", "3", "--without-avoidance"});
+  // The sanitizer pass: one run, its first 1.5 s (seed 3 penetrates at 1.26 s; 6 s take 45 s there).
+  const bool quick = test::sampleCount(1, 0) == 0;
+  std::vector<std::string> arguments = {"random-worlds", "--runs", quick ? "1" : "2", "--seed", "3", "--without-avoidance"};
+  if (quick) arguments.insert(arguments.end(), {"--set", "simulation.duration=1.5"});
+  const Outcome outcome = runMain(arguments);
   INFO(outcome.out << outcome.err);
   CHECK(outcome.exit_code == 1);
   CHECK_THAT(outcome.out, Catch::Contains("FAIL seed 3: penetration: -"));
-  CHECK_THAT(outcome.out, Catch::Contains("\n  rerun: rmpkit_campaign random-worlds --runs 1 --seed 3 --without-avoidance\n"));
+  CHECK_THAT(outcome.out, Catch::Contains("\n  rerun: rmpkit_campaign random-worlds --runs 1 --seed 3 --without-avoidance" +
+                                          std::string(quick ? " --set 'simulation.duration=1.5'" : "") + "\n"));
   CHECK_THAT(outcome.out, Catch::Contains("result:                   FAIL ("));
   // The same through --set, which reaches every run and its rerun command (the plain pass only: without avoidance
   // every step measures many overlapping pairs, about 45 s a run under the sanitizers).
