@@ -39,6 +39,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <type_traits>
 #include <vector>
@@ -64,8 +65,7 @@ struct FclObject::Impl {
   double half_length = 0.0;              ///< a capsule's half length (m)
   bool capsule = false;                  ///< a capsule: against a hull it goes by its core (capsuleHullDistance)
   std::shared_ptr<const Polytope> polytope;  ///< a box's or a hull's, for overlaps by the separating-axis test
-  std::shared_ptr<const TriangleMesh> triangles;  ///< a mesh kept as triangles: its triangles (else null)
-  std::vector<unsigned char> rim;                 ///< and per triangle its edges on the mesh's rim (rimEdges)
+  std::vector<unsigned char> rim;  ///< a mesh kept as triangles: per triangle of its model, its edges on the rim
   Eigen::Vector3d bound_centre = Eigen::Vector3d::Zero();  ///< a bounding sphere's centre in the shape frame (m)
   double bound_radius = 0.0;                               ///< and its radius (m)
 };
@@ -83,6 +83,19 @@ struct FclScratch::Impl {
       : epa(Solver().epa_max_face_num, Solver().epa_max_vertex_num, Solver().epa_max_iterations,
             collision_request.gjk_tolerance) {}
 };
+
+namespace {
+/// rimEdges of the model's triangles in the model's order (FCL reorders them when it builds the tree).
+std::vector<unsigned char> modelRimEdges(const fcl::BVHModel<fcl::OBBRSSd>& model) {
+  TriangleMesh mesh;
+  mesh.vertices.assign(model.vertices, model.vertices + model.num_vertices);
+  for (int t = 0; t < model.num_tris; ++t) {
+    const fcl::Triangle& tri = model.tri_indices[t];
+    mesh.triangles.push_back({static_cast<int>(tri[0]), static_cast<int>(tri[1]), static_cast<int>(tri[2])});
+  }
+  return rimEdges(mesh);
+}
+}  // namespace
 
 FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
   impl_->kind = shape.kind;
@@ -123,8 +136,7 @@ FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
       model->endModel();
       impl_->geometry = model;
       impl_->is_mesh = true;
-      impl_->triangles = shape.mesh;
-      impl_->rim = rimEdges(*shape.mesh);
+      impl_->rim = modelRimEdges(*model);
       break;
     }
     case Shape::Kind::Plane: throw Error("a half-space is handled without FCL");
@@ -444,7 +456,9 @@ bool capsuleTriangle(const Eigen::Vector3d& q0, const Eigen::Vector3d& q1, doubl
                      unsigned rim, const Pose& pose_mesh, PairGeometry& g) {
   const Pose identity{Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()};
   const SmallPolytope core = segmentPolytope(q0, q1);
-  if (!polytopeOverlap(core.view(identity), triangle.view(pose_mesh), g, rim)) {
+  DepthAxes depth;
+  depth.b_edges = rim;
+  if (!polytopeOverlap(core.view(identity), triangle.view(pose_mesh), g, depth)) {
     const Eigen::Vector3d l0 = pose_mesh.R.transpose() * (q0 - pose_mesh.t), l1 = pose_mesh.R.transpose() * (q1 - pose_mesh.t);
     Eigen::Vector3d on_core, on_triangle;
     const double apart = segmentTriangleApart(l0, l1, triangle.vertices[0], triangle.vertices[1], triangle.vertices[2],
@@ -522,39 +536,111 @@ bool cylinderTriangle(const FclObject::Impl& cylinder, const Pose& pose, const f
   return true;
 }
 
+/// Calls visit(t) for the triangles t (indices into the model's tri_indices) in the leaves of the mesh's bounding-volume
+/// tree whose OBB comes within radius (m) of centre (mesh frame): a depth-first walk on a fixed stack that falls back
+/// to every triangle if the tree is deeper than the stack. No allocation.
+template <typename Visit>
+void trianglesNear(const fcl::BVHModel<fcl::OBBRSSd>& model, const Eigen::Vector3d& centre, double radius, Visit&& visit) {
+  std::array<int, 128> stack{};
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const fcl::BVNode<fcl::OBBRSSd>& node = model.getBV(stack[--top]);
+    const fcl::OBBd& box = node.bv.obb;
+    const Eigen::Vector3d local = box.axis.transpose() * (centre - box.To);
+    if ((local - local.cwiseMax(-box.extent).cwiseMin(box.extent)).norm() > radius) continue;
+    if (node.isLeaf()) {
+      visit(node.primitiveId());
+    } else if (top + 2 <= static_cast<int>(stack.size())) {
+      stack[top++] = node.leftChild();
+      stack[top++] = node.rightChild();
+    } else {
+      for (int t = 0; t < model.num_tris; ++t) visit(t);
+      return;
+    }
+  }
+}
+
+/// Triangle t of a mesh's model (its own frame) as a polytope, with the bounding box of its vertices.
+SmallPolytope modelTriangle(const fcl::BVHModel<fcl::OBBRSSd>& model, int t) {
+  const fcl::Triangle& tri = model.tri_indices[t];
+  return trianglePolytope(model.vertices[tri[0]], model.vertices[tri[1]], model.vertices[tri[2]]);
+}
+
+/// Whether the sphere (centre, radius; mesh frame) meets the bounding box of the triangle's vertices.
+bool sphereMeetsTriangleBox(const SmallPolytope& t, const Eigen::Vector3d& centre, double radius) {
+  const Eigen::Vector3d low = t.vertices[0].cwiseMin(t.vertices[1]).cwiseMin(t.vertices[2]);
+  const Eigen::Vector3d high = t.vertices[0].cwiseMax(t.vertices[1]).cwiseMax(t.vertices[2]);
+  return (centre - centre.cwiseMax(low).cwiseMin(high)).norm() <= radius;
+}
+
 /// A box, hull, capsule or cylinder (other) cutting a mesh kept as triangles: the deepest of the triangles it overlaps,
 /// by the separating-axis test per triangle (polytopeOverlap; a capsule by its core, capsuleTriangle; a cylinder by
-/// cylinderTriangle), with that
-/// triangle's direction, other as a: through the triangle's plane, or off it over the mesh's rim (rimEdges; an edge
-/// between two triangles is no way out). Only the triangles whose bounding box meets other's bounding sphere are tested.
-/// False for another kind (a sphere goes elsewhere) or when no triangle overlaps (touching). No allocation.
+/// cylinderTriangle), with that triangle's direction, other as a: through the triangle's plane, or off it over the
+/// mesh's rim (rimEdges; an edge between two triangles is no way out). Only the triangles near other's bounding
+/// sphere are tested (trianglesNear). False for another kind (a sphere goes elsewhere) or when no triangle overlaps
+/// (touching). No allocation.
 bool meshOverlap(const FclObject::Impl& mesh, const Pose& pose_mesh, const FclObject::Impl& other,
                  const Pose& pose_other, PairGeometry& out) {
   const bool cylinder = other.kind == Shape::Kind::Cylinder;
   if (!other.polytope && !other.capsule && !cylinder) return false;
+  const auto& model = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(*mesh.geometry);
   const fcl::Transform3d tf_other = transform(pose_other);
   const Eigen::Vector3d centre = pose_mesh.R.transpose() * (pose_other.transformPoint(other.bound_centre) - pose_mesh.t);
   const Eigen::Vector3d axis = other.half_length * pose_other.R.col(2);
   PairGeometry g, deepest;
   deepest.distance = std::numeric_limits<double>::infinity();
-  for (std::size_t f = 0; f < mesh.triangles->triangles.size(); ++f) {
-    const auto& t = mesh.triangles->triangles[f];
-    const Eigen::Vector3d& v0 = mesh.triangles->vertices[static_cast<std::size_t>(t[0])];
-    const Eigen::Vector3d& v1 = mesh.triangles->vertices[static_cast<std::size_t>(t[1])];
-    const Eigen::Vector3d& v2 = mesh.triangles->vertices[static_cast<std::size_t>(t[2])];
-    const Eigen::Vector3d low = v0.cwiseMin(v1).cwiseMin(v2), high = v0.cwiseMax(v1).cwiseMax(v2);
-    if ((centre - centre.cwiseMax(low).cwiseMin(high)).norm() > other.bound_radius) continue;
+  trianglesNear(model, centre, other.bound_radius, [&](int f) {
+    const SmallPolytope triangle = modelTriangle(model, f);
+    if (!sphereMeetsTriangleBox(triangle, centre, other.bound_radius)) return;
+    const unsigned rim = mesh.rim[static_cast<std::size_t>(f)];
+    bool cut = false;
     if (cylinder) {
-      const Eigen::Vector3d world[3] = {pose_mesh.transformPoint(v0), pose_mesh.transformPoint(v1), pose_mesh.transformPoint(v2)};
-      if (cylinderTriangle(other, pose_other, tf_other, world, mesh.rim[f], g) && g.distance < deepest.distance) deepest = g;
-      continue;
+      const Eigen::Vector3d world[3] = {pose_mesh.transformPoint(triangle.vertices[0]),
+                                        pose_mesh.transformPoint(triangle.vertices[1]),
+                                        pose_mesh.transformPoint(triangle.vertices[2])};
+      cut = cylinderTriangle(other, pose_other, tf_other, world, rim, g);
+    } else if (other.capsule) {
+      cut = capsuleTriangle(pose_other.t - axis, pose_other.t + axis, other.radius, triangle, rim, pose_mesh, g);
+    } else {
+      DepthAxes depth;
+      depth.b_edges = rim;
+      depth.a_faces = rim != 0;
+      cut = polytopeOverlap(viewOf(*other.polytope, pose_other), triangle.view(pose_mesh), g, depth);
     }
-    const SmallPolytope triangle = trianglePolytope(v0, v1, v2);
-    const bool cut = other.capsule
-                         ? capsuleTriangle(pose_other.t - axis, pose_other.t + axis, other.radius, triangle, mesh.rim[f],
-                                           pose_mesh, g)
-                         : polytopeOverlap(viewOf(*other.polytope, pose_other), triangle.view(pose_mesh), g, mesh.rim[f]);
     if (cut && g.distance < deepest.distance) deepest = g;
+  });
+  if (!(deepest.distance <= 0.0)) return false;
+  out = deepest;
+  return true;
+}
+
+/// Two meshes kept as triangles that cut each other: the deepest of their overlapping triangle pairs (polytopeOverlap
+/// of two flat triangles; the depth through either's plane, or over edges that are both on their meshes' rims), a
+/// as a. Each triangle of a near b's root box is tried against b's triangles near it (trianglesNear). False when no
+/// pair overlaps (touching). No allocation.
+bool meshMeshOverlap(const FclObject::Impl& a, const Pose& pose_a, const FclObject::Impl& b, const Pose& pose_b,
+                     PairGeometry& out) {
+  const auto& model_a = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(*a.geometry);
+  const auto& model_b = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(*b.geometry);
+  const Pose a_in_b{pose_b.R.transpose() * pose_a.R, pose_b.R.transpose() * (pose_a.t - pose_b.t)};
+  PairGeometry g, deepest;
+  deepest.distance = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < model_a.num_tris; ++i) {
+    const SmallPolytope triangle_a = modelTriangle(model_a, i);
+    const Eigen::Vector3d centre_local = (triangle_a.vertices[0] + triangle_a.vertices[1] + triangle_a.vertices[2]) / 3.0;
+    double radius = 0.0;
+    for (const auto& v : triangle_a.vertices) radius = std::max(radius, (v - centre_local).norm());
+    const Eigen::Vector3d centre = a_in_b.transformPoint(centre_local);
+    DepthAxes depth;
+    depth.a_edges = a.rim[static_cast<std::size_t>(i)];
+    trianglesNear(model_b, centre, radius, [&](int j) {
+      const SmallPolytope triangle_b = modelTriangle(model_b, j);
+      if (!sphereMeetsTriangleBox(triangle_b, centre, radius)) return;
+      depth.b_edges = b.rim[static_cast<std::size_t>(j)];
+      if (polytopeOverlap(triangle_a.view(pose_a), triangle_b.view(pose_b), g, depth) && g.distance < deepest.distance)
+        deepest = g;
+    });
   }
   if (!(deepest.distance <= 0.0)) return false;
   out = deepest;
@@ -602,9 +688,11 @@ bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pos
   const FclObject& second = swap ? a : b;
   const double d = fclSeparation(first, transform(pose_first), second, transform(pose_second), s, reference);
   if (mesh && d <= 0.0) {
-    // A mesh cut by a box, hull, capsule or cylinder: the deepest triangle's overlap; else (another mesh, or
-    // touching) FCL's 0 with the last normal.
-    if (!(a.impl().is_mesh && b.impl().is_mesh)) {
+    // A mesh cut by a box, hull, capsule, cylinder or mesh: the deepest triangle's overlap; else (touching) FCL's 0
+    // with the last normal.
+    if (a.impl().is_mesh && b.impl().is_mesh) {
+      if (meshMeshOverlap(a.impl(), pose_a, b.impl(), pose_b, out)) return true;
+    } else {
       const bool mesh_is_a = a.impl().is_mesh;
       if (meshOverlap(mesh_is_a ? a.impl() : b.impl(), mesh_is_a ? pose_a : pose_b, mesh_is_a ? b.impl() : a.impl(),
                       mesh_is_a ? pose_b : pose_a, out)) {

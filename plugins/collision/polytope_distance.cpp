@@ -165,9 +165,9 @@ struct Best {
   int kind = 0, edge_a = -1, edge_b = -1;
 };
 
-/// Both edge-pair candidates ±(e_a × e_b) of every pair that forms a facet; false at a separating one. Only b's edges
-/// in depth_edges may become best.
-bool edgeCandidates(const PolytopeView& a, const PolytopeView& b, unsigned depth_edges, Best& best) {
+/// Both edge-pair candidates ±(e_a × e_b) of every pair that forms a facet; false at a separating one. Only pairs
+/// of edges in depth may become best.
+bool edgeCandidates(const PolytopeView& a, const PolytopeView& b, const DepthAxes& depth, Best& best) {
   const Eigen::Matrix3d b_in_a = a.pose.R.transpose() * b.pose.R;
   for (int j = 0; j < b.edge_count; ++j) {
     const PolytopeEdge& eb = b.edges[j];
@@ -194,7 +194,7 @@ bool edgeCandidates(const PolytopeView& a, const PolytopeView& b, unsigned depth
         int ia = 0, ib = 0;
         const double f = -maxAlong(a, -sign * n, ia) - maxAlong(b, sign * n, ib);
         if (f > 0.0) return false;
-        if (f > best.f && (depth_edges >> j & 1u)) best.f = f, best.n = sign * n, best.kind = 2, best.edge_a = i, best.edge_b = j;
+        if (f > best.f && (depth.b_edges >> j & 1u) && (depth.a_edges >> i & 1u)) best.f = f, best.n = sign * n, best.kind = 2, best.edge_a = i, best.edge_b = j;
       }
     }
   }
@@ -202,10 +202,9 @@ bool edgeCandidates(const PolytopeView& a, const PolytopeView& b, unsigned depth
 }
 }  // namespace
 
-bool polytopeOverlap(const PolytopeView& a, const PolytopeView& b, PairGeometry& out, unsigned b_depth_edges) {
+bool polytopeOverlap(const PolytopeView& a, const PolytopeView& b, PairGeometry& out, const DepthAxes& depth) {
   Best best;
-  const unsigned all_edges = b.edge_count >= 32 ? ~0u : (1u << b.edge_count) - 1u;
-  const bool a_faces_count = (b_depth_edges & all_edges) != 0u || b.edge_count == 0;
+  const bool a_faces_count = depth.a_faces;
   auto face = [&](const Eigen::Vector3d& n, int kind, bool counts) {
     int ia = 0, ib = 0;
     const double f = -maxAlong(a, -n, ia) - maxAlong(b, n, ib);
@@ -216,7 +215,7 @@ bool polytopeOverlap(const PolytopeView& a, const PolytopeView& b, PairGeometry&
     if (!face(-(a.pose.R * a.normals[k]), 0, a_faces_count)) return false;
   for (int k = 0; k < b.normal_count; ++k)
     if (!face(b.pose.R * b.normals[k], 1, true)) return false;
-  if (!edgeCandidates(a, b, b_depth_edges, best)) return false;
+  if (!edgeCandidates(a, b, depth, best)) return false;
   if (best.f == -std::numeric_limits<double>::infinity()) return false;  // nothing may give a depth (b without faces)
   const Eigen::Vector3d& n = best.n;
   if (best.kind == 0) {  // a's face: b's deepest point along n and its foot on that face

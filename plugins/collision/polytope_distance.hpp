@@ -66,9 +66,14 @@ SmallPolytope segmentPolytope(const Eigen::Vector3d& p0, const Eigen::Vector3d& 
 /// Returns false, out untouched, at the first candidate with f > 0 (a separating axis: apart). Fills distance,
 /// normal n (from b to a), witness_a = c_a on a and witness_b = c_b on b with c_a − c_b = d n (a vertex and its foot
 /// on the other's face, or the closest points of two edges); fixed-witness (exact = false, H = 0). No allocation.
-/// b_depth_edges: the edges of b (bit j: edge j) whose axes may give the depth; the others, and a's faces when none
-/// does, still decide overlap but give no depth (a mesh's triangle: an edge shared with a neighbour is no way out).
-bool polytopeOverlap(const PolytopeView& a, const PolytopeView& b, PairGeometry& out, unsigned b_depth_edges = ~0u);
+/// depth: which candidates may give the depth; the others still decide overlap (a mesh's triangle: an edge shared
+/// with a neighbour is no way out).
+struct DepthAxes {
+  unsigned a_edges = ~0u;  ///< bit i: edge i of a; an edge pair counts when both bits are set
+  unsigned b_edges = ~0u;  ///< bit j: edge j of b
+  bool a_faces = true;     ///< a's face normals
+};
+bool polytopeOverlap(const PolytopeView& a, const PolytopeView& b, PairGeometry& out, const DepthAxes& depth = {});
 
 /// Distance (m, ≥ 0) of segment [q0, q1] to triangle t0 t1 t2 (same frame) where the segment does not cross the
 /// triangle, with the nearest points: the least of the segment against each edge and each end's foot on the

@@ -255,7 +255,9 @@ TEST_CASE("mesh overlaps by separating axes allocate nothing", "[collision]") {
   FclScratch scratch;
   PairGeometry g;
   const Pose sheet_pose{rotation(0.4, {1, 1, 0}), Eigen::Vector3d(0.0, 0.0, 0.01)};
-  for (const FclObject* other : {&box_object, &hull_object, &capsule_object, &cylinder_object}) {
+  const Shape panel = meshOf({{-0.3, -0.5, 0}, {0.2, -0.5, 0}, {0.2, 0.5, 0}, {-0.3, 0.5, 0}}, {{{0, 1, 2}}, {{0, 2, 3}}}, false);
+  const FclObject panel_object(panel);
+  for (const FclObject* other : {&box_object, &hull_object, &capsule_object, &cylinder_object, &panel_object}) {
     const Pose pose{rotation(0.3, {0, 1, 1}), Eigen::Vector3d(0.05, 0.0, 0.02)};
     fclDistance(*other, pose, sheet_object, sheet_pose, scratch, g);
     REQUIRE(g.distance < 0.0);
@@ -267,4 +269,35 @@ TEST_CASE("mesh overlaps by separating axes allocate nothing", "[collision]") {
     }
     CHECK(test::stopCountingAllocations() == 0);
   }
+}
+
+TEST_CASE("two meshes kept as triangles cutting each other read the depth of their deepest triangle pair", "[collision]") {
+  // Sheet a: [−1, 1]² at z = 0. Sheet b: upright in the plane x = 0.3, y in [−0.5, 0.5], z from −δ to 0.95: its lower
+  // rim is δ below a. Leaving through a's plane takes δ (a down, or b up); through b's plane 0.7 at least.
+  const Shape sheet = squareSheet();
+  const FclObject a(sheet);
+  const Eigen::Matrix3d upright = rotation(M_PI / 2, Eigen::Vector3d::UnitY());  // b's z axis along world x
+  for (const Eigen::Matrix3d& turn : {Eigen::Matrix3d(Eigen::Matrix3d::Identity()), rotation(0.9, {1, -1, 2})}) {
+    for (double depth : {0.02, 0.05}) {
+      INFO("depth " << depth);
+      const double low = -depth, high = 0.95;  // b's extent in world z
+      const Shape panel = meshOf({{-high, -0.5, 0}, {-low, -0.5, 0}, {-low, 0.5, 0}, {-high, 0.5, 0}},
+                                 {{{0, 1, 2}}, {{0, 2, 3}}}, false);  // local x = −world z under `upright`
+      const FclObject b(panel);
+      const Pose pa{turn, Eigen::Vector3d(0.0, 0.1, 0.2)};
+      const Pose pb{turn * upright, pa.transformPoint(Eigen::Vector3d(0.3, 0.0, 0.0))};
+      PairGeometry g = fclPair(a, pa, b, pb);
+      CHECK(g.distance == Approx(-depth).margin(1e-12));
+      CHECK((g.normal + turn.col(2)).norm() < 1e-12);  // a pushed down, away from b
+      CHECK(afterPush(a, pa, b, pb, g, 1e-4) > 0.0);
+      g = fclPair(b, pb, a, pa);
+      CHECK(g.distance == Approx(-depth).margin(1e-12));
+      CHECK((g.normal - turn.col(2)).norm() < 1e-12);
+    }
+  }
+  // Apart (b lifted clear of a), FCL's distance stands.
+  const Shape panel = meshOf({{-0.95, -0.5, 0}, {-0.1, -0.5, 0}, {-0.1, 0.5, 0}, {-0.95, 0.5, 0}}, {{{0, 1, 2}}, {{0, 2, 3}}}, false);
+  const FclObject b(panel);
+  const PairGeometry g = fclPair(a, Pose{}, b, Pose{upright, Eigen::Vector3d(0.3, 0.0, 0.0)});
+  CHECK(g.distance == Approx(0.1).margin(1e-9));
 }
