@@ -218,17 +218,20 @@ TEST_CASE("a box, a hull, a capsule and a cylinder cut by an open mesh read the 
   }
 }
 
-TEST_CASE("a mesh cut by a box, a hull or a cylinder: the distance's rate along rigid motions is n·(v(c_a) − v(c_b))", "[collision]") {
+TEST_CASE("a mesh cut by a box, a hull, a cylinder or a mesh: the distance's rate along rigid motions is n·(v(c_a) − v(c_b))", "[collision]") {
   // The fixed-witness Jacobian of map/collision: ḋ = nᵀ(ṗ(c_a) − ṗ(c_b)), ṗ(c) = v + ω × (c − origin), against
   // central differences, for the box moving and for the sheet moving, in generic overlapping states.
   const Shape sheet = squareSheet(), box = boxShape(Eigen::Vector3d(0.1, 0.05, 0.08)), cube_hull = cubeMesh(0.05, true);
   const Shape cylinder = cylinderShape(0.03, 0.1);
-  const FclObject sheet_object(sheet), box_object(box), hull_object(cube_hull), cylinder_object(cylinder);
+  const Shape panel = meshOf({{-0.1, -0.1, 0}, {0.1, -0.1, 0}, {0.1, 0.1, 0}, {-0.1, 0.1, 0}}, {{{0, 1, 2}}, {{0, 2, 3}}}, false);
+  const FclObject sheet_object(sheet), box_object(box), hull_object(cube_hull), cylinder_object(cylinder),
+      panel_object(panel);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int checked = 0;
-  for (int trial = 0; trial < 90; ++trial) {
-    const FclObject& body = trial % 3 == 0 ? box_object : trial % 3 == 1 ? hull_object : cylinder_object;
+  for (int trial = 0; trial < 120; ++trial) {
+    const FclObject* bodies[4] = {&box_object, &hull_object, &cylinder_object, &panel_object};
+    const FclObject& body = *bodies[trial % 4];
     const Pose sheet_pose{rotation(u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng))), Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.1};
     Pose pose{rotation(3.0 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng))), Eigen::Vector3d::Zero()};
     pose.t = sheet_pose.transformPoint(Eigen::Vector3d(0.2 * u(rng), 0.2 * u(rng), 0.04 * u(rng)));
@@ -244,7 +247,7 @@ TEST_CASE("a mesh cut by a box, a hull or a cylinder: the distance's rate along 
     CHECK((plus - minus) / (2 * h) == Approx(rate).margin(1e-6));
     ++checked;
   }
-  CHECK(checked > 25);
+  CHECK(checked > 35);
 }
 
 TEST_CASE("mesh overlaps by separating axes allocate nothing", "[collision]") {
