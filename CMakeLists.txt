@@ -44,11 +44,12 @@ if(RMPKIT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Compile options for the test binaries' own translation units (their test cases and Catch2's main), after the build
-# type's: tools/run_tests.sh gives its sanitizer build -O0 there (clang compiles them instrumented 2.5 times faster
-# than at -O1), while the code under test (framework, plugins, conformance kit, test support) keeps -O1.
-set(RMPKIT_TEST_CODE_FLAGS "" CACHE STRING "Compile options for the tests' own translation units, e.g. -O0")
-separate_arguments(RMPKIT_TEST_CODE_OPTIONS UNIX_COMMAND "${RMPKIT_TEST_CODE_FLAGS}")
+# Compile options, after the build type's, for what is slow to compile and not part of the control step: the test
+# binaries' own code (their test cases and Catch2's main), the Python bindings, the CLI and the viewer's server.
+# tools/run_tests.sh gives its sanitizer build -O0 there (clang compiles them instrumented 2.5 to 3 times faster than
+# at -O1); the framework's core, the plugins, the conformance kit and the test support keep -O1.
+set(RMPKIT_FAST_BUILD_FLAGS "" CACHE STRING "Compile options for the tests, bindings, CLI and viewer server, e.g. -O0")
+separate_arguments(RMPKIT_FAST_BUILD_OPTIONS UNIX_COMMAND "${RMPKIT_FAST_BUILD_FLAGS}")
 
 if(RMPKIT_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
