@@ -103,13 +103,13 @@ target_include_directories(rmpkit_view PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/view/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(rmpkit_view PUBLIC rmpkit_live PRIVATE Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
-target_compile_options(rmpkit_view PRIVATE ${RMPKIT_FAST_BUILD_OPTIONS})
+rmpkit_fast_build(rmpkit_view)
 set_target_properties(rmpkit_view PROPERTIES OUTPUT_NAME rmpkit_view EXPORT_NAME view)
 
 add_executable(rmpkit cli/main.cpp cli/arguments.cpp cli/robot_command.cpp cli/experiment_commands.cpp cli/study_command.cpp cli/slurm_study.cpp
   cli/plot_command.cpp cli/new_plugin_command.cpp cli/live_command.cpp cli/view_command.cpp)
 target_link_libraries(rmpkit PRIVATE rmpkit_view rmpkit_live rmpkit_experiments rmpkit_core)
-target_compile_options(rmpkit PRIVATE ${RMPKIT_FAST_BUILD_OPTIONS})
+rmpkit_fast_build(rmpkit)
 # RMPKIT_SOURCE_DIR: where `rmpkit plot` finds tools/rmpkit_plot.py when it is not installed next to the binary.
 target_compile_definitions(rmpkit PRIVATE RMPKIT_VERSION="${PROJECT_VERSION}" RMPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -43,7 +43,7 @@ pybind11_add_module(rmpkit_python MODULE NO_EXTRAS
   src/robot_bindings.cpp
   src/tree_bindings.cpp
 )
-target_compile_options(rmpkit_python PRIVATE ${RMPKIT_FAST_BUILD_OPTIONS})  # CMakeLists.txt: RMPKIT_FAST_BUILD_FLAGS
+rmpkit_fast_build(rmpkit_python)  # CMakeLists.txt: RMPKIT_FAST_BUILD_FLAGS
 target_link_libraries(rmpkit_python PRIVATE rmpkit_experiments rmpkit_core ${CMAKE_DL_LIBS})
 target_compile_definitions(rmpkit_python PRIVATE RMPKIT_VERSION="${PROJECT_VERSION}")
 set_target_properties(rmpkit_python PROPERTIES

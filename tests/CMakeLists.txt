@@ -13,7 +13,7 @@ set(RMPKIT_TEST_DEFINITIONS
 # Catch2's main, installed as rmpkit::test_main for out-of-tree plugin tests.
 add_library(rmpkit_test_main STATIC main.cpp)
 target_link_libraries(rmpkit_test_main PUBLIC Catch2::Catch2)
-target_compile_options(rmpkit_test_main PRIVATE ${RMPKIT_FAST_BUILD_OPTIONS})
+rmpkit_fast_build(rmpkit_test_main)
 set_target_properties(rmpkit_test_main PROPERTIES EXPORT_NAME test_main)
 add_library(rmpkit::test_main ALIAS rmpkit_test_main)
 
@@ -76,7 +76,8 @@ add_executable(rmpkit_tests
   test_triple_buffer.cpp
 )
 target_link_libraries(rmpkit_tests PRIVATE rmpkit_test_main rmpkit_test_support rmpkit_kdl_oracle urdfdom::urdfdom_model)
-target_compile_options(rmpkit_tests PRIVATE ${RMPKIT_FAST_BUILD_OPTIONS})
+rmpkit_fast_build(rmpkit_tests)
+rmpkit_keep_optimised(rmpkit_tests test_study.cpp test_closed_loop.cpp test_inspection.cpp test_allocation.cpp test_inverse_kinematics.cpp)
 add_dependencies(rmpkit_tests rmpkit rmpkit_robot_loop)
 add_subdirectory(plugins)
 add_subdirectory(campaigns)
@@ -90,14 +91,14 @@ catch_discover_tests(rmpkit_tests TEST_PREFIX "core: " EXTRA_ARGS --warn NoTests
 # The live loop (rmpkit::live, `rmpkit live`): a binary of its own, with the test plugins of tests/plugins/live_devices.cpp.
 add_executable(rmpkit_live_tests test_live.cpp test_live_cli.cpp)
 target_link_libraries(rmpkit_live_tests PRIVATE rmpkit_test_main rmpkit_test_support rmpkit_live util)  # util: openpty
-target_compile_options(rmpkit_live_tests PRIVATE ${RMPKIT_FAST_BUILD_OPTIONS})
+rmpkit_fast_build(rmpkit_live_tests)
 add_dependencies(rmpkit_live_tests rmpkit rmpkit_plugins rmpkit_plugin_live_devices rmpkit_plugin_test_kinds)
 catch_discover_tests(rmpkit_live_tests TEST_PREFIX "live: " EXTRA_ARGS --warn NoTests)
 
 # The viewer's C++ side (rmpkit::view): the page's messages, the page template, run views, charts' drawings.
 add_executable(rmpkit_view_tests test_view.cpp)
 target_link_libraries(rmpkit_view_tests PRIVATE rmpkit_test_main rmpkit_test_support rmpkit_view)
-target_compile_options(rmpkit_view_tests PRIVATE ${RMPKIT_FAST_BUILD_OPTIONS})
+rmpkit_fast_build(rmpkit_view_tests)
 add_dependencies(rmpkit_view_tests rmpkit rmpkit_plugins)
 if(TARGET rmpkit_viewer)
   add_dependencies(rmpkit_view_tests rmpkit_viewer)
@@ -162,6 +163,6 @@ endforeach()
 # The conformance battery runs over every registered leaf policy and task map.
 add_executable(rmpkit_conformance conformance/test_conformance.cpp)
 target_link_libraries(rmpkit_conformance PRIVATE rmpkit_test_main rmpkit_test_support)
-target_compile_options(rmpkit_conformance PRIVATE ${RMPKIT_FAST_BUILD_OPTIONS})
+rmpkit_fast_build(rmpkit_conformance)
 add_dependencies(rmpkit_conformance rmpkit_plugins)
 catch_discover_tests(rmpkit_conformance TEST_PREFIX "conformance: " EXTRA_ARGS --warn NoTests)
