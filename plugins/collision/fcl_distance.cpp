@@ -65,6 +65,7 @@ struct FclObject::Impl {
   double half_length = 0.0;              ///< a capsule's half length (m)
   bool capsule = false;                  ///< a capsule: against a hull it goes by its core (capsuleHullDistance)
   std::shared_ptr<const Polytope> polytope;  ///< a box's or a hull's, for overlaps by the separating-axis test
+  std::shared_ptr<const Polytope> prism;     ///< a cylinder's circumscribed prism (kPrismSides), against a hull
   std::vector<unsigned char> rim;  ///< a mesh kept as triangles: per triangle of its model, its edges on the rim
   Eigen::Vector3d bound_centre = Eigen::Vector3d::Zero();  ///< a bounding sphere's centre in the shape frame (m)
   double bound_radius = 0.0;                               ///< and its radius (m)
@@ -85,6 +86,10 @@ struct FclScratch::Impl {
 };
 
 namespace {
+/// The sides of the prism a cylinder takes against a hull when they overlap: it reads the depth at most
+/// r (1 / cos(π / 128) − 1) ≈ 3.0e-4 r too deep (a 5 cm cylinder: 15 µm).
+constexpr int kPrismSides = 128;
+
 /// rimEdges of the model's triangles in the model's order (FCL reorders them when it builds the tree).
 std::vector<unsigned char> modelRimEdges(const fcl::BVHModel<fcl::OBBRSSd>& model) {
   TriangleMesh mesh;
@@ -156,7 +161,10 @@ FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
     impl_->bound_radius = std::max(impl_->bound_radius, (v - impl_->probe).norm());
   if (shape.kind == Shape::Kind::Capsule) impl_->bound_radius = shape.half_length + shape.radius;
   if (shape.kind == Shape::Kind::Cylinder) impl_->bound_radius = std::hypot(shape.radius, shape.half_length);
-  if (shape.kind == Shape::Kind::Cylinder) impl_->radius = shape.radius, impl_->half_length = shape.half_length;
+  if (shape.kind == Shape::Kind::Cylinder) {
+    impl_->radius = shape.radius, impl_->half_length = shape.half_length;
+    impl_->prism = std::make_shared<const Polytope>(cylinderPrism(shape.radius, shape.half_length, kPrismSides));
+  }
   if (shape.kind == Shape::Kind::Capsule) {
     impl_->capsule = true;
     impl_->radius = shape.radius;
@@ -706,9 +714,11 @@ bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pos
     return false;
   }
   if (d < 0.0) {
-    // Two polytopes (a box or hull and a hull): exact by the separating-axis test, not FCL's EPA.
-    if (a.impl().polytope && b.impl().polytope &&
-        polytopeOverlap(viewOf(*a.impl().polytope, pose_a), viewOf(*b.impl().polytope, pose_b), out))
+    // Two polytopes (a box or hull and a hull): exact by the separating-axis test, not FCL's EPA (which read a
+    // cylinder against a cube's hull up to 7.6 cm wrong); a cylinder against a hull as its circumscribed prism.
+    const Polytope* polytope_a = a.impl().polytope ? a.impl().polytope.get() : b.impl().hull ? a.impl().prism.get() : nullptr;
+    const Polytope* polytope_b = b.impl().polytope ? b.impl().polytope.get() : a.impl().hull ? b.impl().prism.get() : nullptr;
+    if (polytope_a && polytope_b && polytopeOverlap(viewOf(*polytope_a, pose_a), viewOf(*polytope_b, pose_b), out))
       return true;
     overlapGeometry(a, pose_a, b, pose_b, s, reference, out);
     return true;

@@ -36,6 +36,30 @@ Polytope boxPolytope(const Eigen::Vector3d& h) {
   return p;
 }
 
+Polytope cylinderPrism(double r, double h, int sides) {
+  Polytope p;
+  const double circumradius = r / std::cos(M_PI / sides);
+  for (int k = 0; k < sides; ++k) {
+    const double angle = 2.0 * M_PI * k / sides;
+    for (double z : {-h, h}) p.vertices.emplace_back(circumradius * std::cos(angle), circumradius * std::sin(angle), z);
+  }
+  // Face k: the side between corners k and k + 1 (normal at the middle angle); then the caps −z, +z.
+  for (int k = 0; k < sides; ++k) {
+    const double middle = 2.0 * M_PI * (k + 0.5) / sides;
+    p.normals.emplace_back(std::cos(middle), std::sin(middle), 0.0);
+  }
+  p.normals.emplace_back(0.0, 0.0, -1.0);
+  p.normals.emplace_back(0.0, 0.0, 1.0);
+  const int bottom = sides, top = sides + 1;
+  for (int k = 0; k < sides; ++k) {
+    const int next = (k + 1) % sides, before = (k + sides - 1) % sides;
+    p.edges.push_back(PolytopeEdge{2 * k, 2 * k + 1, before, k});            // vertical, between sides k − 1 and k
+    p.edges.push_back(PolytopeEdge{2 * k, 2 * next, k, bottom});             // bottom rim
+    p.edges.push_back(PolytopeEdge{2 * k + 1, 2 * next + 1, k, top});        // top rim
+  }
+  return p;
+}
+
 Polytope hullPolytope(const ConvexHull& hull) {
   Polytope p;
   p.vertices = hull.vertices;

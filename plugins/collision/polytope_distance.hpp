@@ -30,6 +30,11 @@ Polytope boxPolytope(const Eigen::Vector3d& h);
 /// of different planes (the diagonals of a triangulated flat facet are no edges).
 Polytope hullPolytope(const ConvexHull& hull);
 
+/// The prism circumscribed about a cylinder (radius r, half length h, axis z; m): a regular `sides`-gon of
+/// circumradius r / cos(π / sides) swept along [−h, h]. It contains the cylinder and lies within
+/// r (1 / cos(π / sides) − 1) of it, so a signed distance to it is at most that much below the cylinder's.
+Polytope cylinderPrism(double r, double h, int sides);
+
 /// A polytope placed in the world by a pose, as pointers into storage that outlives the view (no copy).
 struct PolytopeView {
   const Eigen::Vector3d* vertices = nullptr;  ///< own frame (m)

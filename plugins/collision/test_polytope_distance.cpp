@@ -304,3 +304,43 @@ TEST_CASE("two meshes kept as triangles cutting each other read the depth of the
   const PairGeometry g = fclPair(a, Pose{}, b, Pose{upright, Eigen::Vector3d(0.3, 0.0, 0.0)});
   CHECK(g.distance == Approx(0.1).margin(1e-9));
 }
+
+TEST_CASE("a cylinder against a hull overlapping: the exact depth to within the prism's bound, pushed apart", "[collision]") {
+  // A cube's hull against a cylinder: the same pair with the cube as a box is exact (support functions). The
+  // circumscribed 128-gon prism reads at most r (1 / cos(π / 128) − 1) deeper, never shallower. (FCL's EPA: up to
+  // 7.6 cm off here.)
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Shape cube_hull = cubeMesh(0.05, true), box = boxShape(Eigen::Vector3d(0.05, 0.05, 0.05));
+  const Shape cylinder = cylinderShape(0.03, 0.06);
+  const FclObject hull_object(cube_hull), cylinder_object(cylinder);
+  const double bound = 0.03 * (1.0 / std::cos(M_PI / 128) - 1.0);
+  int overlapping = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Pose a{rotation(3.0 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng))), Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.07};
+    const Pose b{rotation(3.0 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng))), Eigen::Vector3d::Zero()};
+    PairGeometry exact;
+    supportDistance(supportShape(cylinder, a), supportShape(box, b), exact);
+    if (exact.distance > -1e-4) continue;
+    ++overlapping;
+    INFO("trial " << trial << ": exact " << exact.distance);
+    for (const bool cylinder_first : {true, false}) {
+      const PairGeometry g = cylinder_first ? fclPair(cylinder_object, a, hull_object, b) : fclPair(hull_object, b, cylinder_object, a);
+      CHECK(g.distance <= exact.distance + 1e-12);
+      CHECK(g.distance >= exact.distance - bound - 1e-12);
+      // n pushes them apart: moved by the depth and 0.1 mm along it, FCL reads them apart (where two ways out are
+      // nearly as deep, n may be the other one than the exact pair's).
+      if (cylinder_first) CHECK(afterPush(cylinder_object, a, hull_object, b, g, 1e-4) > 0.0);
+      else CHECK(afterPush(hull_object, b, cylinder_object, a, g, 1e-4) > 0.0);
+      CHECK((g.c_a - g.c_b - g.distance * g.normal).norm() < 1e-12);
+    }
+    // The rate along a rigid motion of the cylinder: n·(v + ω × (c_a − origin)) against central differences.
+    const Eigen::Vector3d v(u(rng), u(rng), u(rng)), omega(u(rng), u(rng), u(rng));
+    const PairGeometry g = fclPair(cylinder_object, a, hull_object, b);
+    const double h = 1e-7;
+    const double rate = (fclPair(cylinder_object, moveBy(a, v, omega, h), hull_object, b).distance -
+                         fclPair(cylinder_object, moveBy(a, v, omega, -h), hull_object, b).distance) / (2 * h);
+    CHECK(rate == Approx(g.normal.dot(v + omega.cross(g.c_a - a.t))).margin(1e-6));
+  }
+  CHECK(overlapping > 100);
+}
