@@ -126,6 +126,7 @@ FclObject::FclObject(const Shape& shape) : impl_(std::make_unique<Impl>()) {
         fcl::fit(vertices->data(), static_cast<int>(vertices->size()), impl_->local_bv);
         break;
       }
+      impl_->probe = shape.mesh->vertices[0];
       if (shape.closed) {
         impl_->mesh = shape.mesh;
         impl_->low = impl_->high = shape.mesh->vertices[0];
@@ -736,10 +737,13 @@ bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pos
   out.distance = d;
   const Eigen::Vector3d delta = out.witness_a - out.witness_b;
   if (delta.norm() > 1e-9) out.normal = delta.normalized();
-  // A primitive wholly inside a closed mesh cuts no triangle: FCL's distance is its gap to the surface. Read it as
-  // an overlap of that depth, pushed towards the nearest surface point.
-  if (mesh && !second.impl().is_mesh &&
-      whollyInside(first.impl(), pose_first, pose_second.transformPoint(second.impl().probe))) {
+  // A primitive, or a mesh, wholly inside a closed mesh cuts no triangle: FCL's distance is its gap to the surface.
+  // Read it as an overlap of that depth, pushed towards the nearest surface point. (A mesh's probe is one of its
+  // vertices: with no triangle cut, the mesh is inside if that vertex is.)
+  const bool inside_first = whollyInside(first.impl(), pose_first, pose_second.transformPoint(second.impl().probe));
+  const bool inside_second = second.impl().is_mesh &&
+                             whollyInside(second.impl(), pose_second, pose_first.transformPoint(first.impl().probe));
+  if (mesh && (inside_first || inside_second)) {
     out.distance = -d;
     out.normal = -out.normal;
   }

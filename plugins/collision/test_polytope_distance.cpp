@@ -344,3 +344,28 @@ TEST_CASE("a cylinder against a hull overlapping: the exact depth to within the 
   }
   CHECK(overlapping > 100);
 }
+
+TEST_CASE("a mesh wholly inside a closed mesh reads an overlap of its gap, pushed towards the nearer wall", "[collision]") {
+  // A cube mesh of half side 0.05 m, centre (0.2, 0, 0), in a closed cube mesh of half side 0.5 m: no triangle cut,
+  // its gap to the +x wall 0.25 m. An open sheet inside the big cube is inside too (0.4 m from the nearest wall); the
+  // open sheet has no inside: the small cube above it reads its gap, apart.
+  const Shape big = cubeMesh(0.5, false), small = cubeMesh(0.05, false);
+  const FclObject big_object(big), small_object(small), sheet_object(squareSheet());
+  const Pose inside{Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.2, 0.0, 0.0)};
+  for (const Eigen::Matrix3d& turn : {Eigen::Matrix3d(Eigen::Matrix3d::Identity()), rotation(1.1, {2, -1, 1})}) {
+    const Pose big_pose{turn, Eigen::Vector3d(0.3, -0.1, 0.4)};
+    const Pose small_pose{turn, big_pose.transformPoint(inside.t)};
+    PairGeometry g = fclPair(small_object, small_pose, big_object, big_pose);
+    CHECK(g.distance == Approx(-0.25).margin(1e-9));
+    CHECK((g.normal - turn.col(0)).norm() < 1e-9);
+    g = fclPair(big_object, big_pose, small_object, small_pose);
+    CHECK(g.distance == Approx(-0.25).margin(1e-9));
+    CHECK((g.normal + turn.col(0)).norm() < 1e-9);
+    const Pose sheet_pose{turn * rotation(0.0, Eigen::Vector3d::UnitX()), big_pose.t};
+    Shape small_sheet = meshOf({{-0.1, -0.1, 0}, {0.1, -0.1, 0}, {0.1, 0.1, 0}, {-0.1, 0.1, 0}}, {{{0, 1, 2}}, {{0, 2, 3}}}, false);
+    const FclObject small_sheet_object(small_sheet);
+    CHECK(fclPair(small_sheet_object, sheet_pose, big_object, big_pose).distance == Approx(-0.4).margin(1e-9));
+    const Pose above{turn, big_pose.transformPoint(Eigen::Vector3d(0.0, 0.0, 0.2))};
+    CHECK(fclPair(small_object, above, sheet_object, big_pose).distance == Approx(0.15).margin(1e-9));
+  }
+}
