@@ -510,10 +510,10 @@ bool cylinderCutsTriangle(const FclObject::Impl& cylinder, const fcl::Transform3
   return gjk.evaluate(shape, Eigen::Vector3d(1, 0, 0)) == fcl::detail::GJK<double>::Inside;
 }
 
-/// A cylinder (a) cutting triangle t (world, of the mesh b): the best of f(n) = −h_cyl(−n) − max_t n·v through the
-/// triangle's plane (n = ±its normal) and, over each of its rim edges (bit k of rim), along the plane's outward normal
-/// of that edge; contact points the cylinder's deepest point along −n and its foot. A bound of the triangle's depth
-/// (no curved candidates), exact through the plane. False where GJK finds them apart.
+/// A cylinder (a) cutting triangle t (world, of the mesh b): f(n) = −h_cyl(−n) − max_t n·v through the triangle's
+/// plane (n = ±its normal; exact), contact points the cylinder's deepest point along −n and its foot; where the
+/// triangle has rim edges (bit k of rim), also the separating axes of its rim edges and of the cylinder's
+/// circumscribed prism (within 3.0e-4 r), the best of both. False where GJK finds them apart.
 bool cylinderTriangle(const FclObject::Impl& cylinder, const Pose& pose, const fcl::Transform3d& tf,
                       const Eigen::Vector3d (&t)[3], unsigned rim, PairGeometry& g) {
   if (!cylinderCutsTriangle(cylinder, tf, t)) return false;
@@ -527,16 +527,20 @@ bool cylinderTriangle(const FclObject::Impl& cylinder, const Pose& pose, const f
   };
   consider(normal);
   consider(-normal);
-  for (int k = 0; k < 3; ++k) {
-    if (!(rim >> k & 1u)) continue;
-    Eigen::Vector3d out = (t[(k + 1) % 3] - t[k]).cross(normal).normalized();
-    if (out.dot(t[(k + 2) % 3] - t[k]) > 0.0) out = -out;
-    consider(out);
-  }
   cylinderSupport(cylinder, pose, -best_n, g.c_a);
   g.distance = best;
   g.normal = best_n;
   g.c_b = g.c_a - best * best_n;
+  // Over the mesh's rim: every axis of the rim edges and of the circumscribed prism's faces (within 3.0e-4 r).
+  PairGeometry over_rim;
+  DepthAxes depth;
+  depth.b_edges = rim;
+  const Pose world{Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()};
+  if (rim != 0 && polytopeOverlap(viewOf(*cylinder.prism, pose), trianglePolytope(t[0], t[1], t[2]).view(world), over_rim, depth) &&
+      over_rim.distance > best) {
+    g = over_rim;
+    return true;
+  }
   g.witness_a = g.c_a;
   g.witness_b = g.c_b;
   g.H.setZero();

@@ -210,6 +210,13 @@ TEST_CASE("a box, a hull, a capsule and a cylinder cut by an open mesh read the 
       CHECK(g.distance == Approx(-depth).margin(1e-12));
       CHECK((g.normal - up).norm() < 1e-12);
       CHECK(afterPush(cylinder_object, at(Eigen::Matrix3d::Identity(), 0.1 - depth), sheet_object, sheet_pose, g, 1e-4) > 0.0);
+      // Standing through the sheet 1 cm inside its border x = 1 (centre at 0.03 m): off over the rim, 4 cm along +x,
+      // beats lifting it 7 cm (the prism there reads at most 3.0e-4 r deeper).
+      const Pose at_border{turn, sheet_pose.transformPoint(Eigen::Vector3d(0.99, 0.1, 0.03))};
+      g = fclPair(cylinder_object, at_border, sheet_object, sheet_pose);
+      CHECK(g.distance <= -0.04 + 1e-12);
+      CHECK(g.distance >= -0.04 - 0.03 * (1.0 / std::cos(M_PI / 128) - 1.0) - 1e-12);
+      CHECK((g.normal - turn.col(0)).norm() < 1e-9);
       const double low = 0.03 * std::sin(0.3) + 0.1 * std::cos(0.3);
       g = fclPair(sheet_object, sheet_pose, cylinder_object, at(rotation(0.3, Eigen::Vector3d::UnitX()), low - depth));
       CHECK(g.distance == Approx(-depth).margin(1e-12));
