@@ -1,8 +1,12 @@
 // The control step allocates nothing: heap allocations are counted over 1000 steps of realistic trees, over
 // the whole inspection missions with task adaptation and the simulated operator running, and over the IK-guided
 // examples before and after a new goal.
+#include <atomic>
 #include <limits>
+#include <memory>
 #include <random>
+#include <thread>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -45,6 +49,26 @@ std::size_t allocationsOver(const RmpTree& tree, TreeData& data, const RobotMode
 }
 
 }  // namespace
+
+TEST_CASE("the allocation counter counts every thread, or with this_thread_only the calling thread alone", "[allocation]") {
+  // Another thread makes two allocations (a vector and its elements) while this one makes one.
+  for (const bool this_thread_only : {false, true}) {
+    std::atomic<int> stage{0};
+    std::thread other([&] {
+      while (stage.load() == 0) std::this_thread::yield();
+      auto values = std::make_unique<std::vector<int>>(100, 1);
+      stage.store(values->size() == 100 ? 2 : 3);
+    });
+    test::startCountingAllocations(this_thread_only);
+    stage.store(1);
+    while (stage.load() == 1) std::this_thread::yield();
+    auto own = std::make_unique<int>(3);
+    const std::size_t counted = test::stopCountingAllocations();
+    other.join();
+    INFO("this_thread_only " << this_thread_only << ", own value " << *own);
+    CHECK(counted == (this_thread_only ? 1u : 3u));
+  }
+}
 
 TEST_CASE("the allocation counter sees allocations", "[allocation]") {
   static std::vector<double>* volatile vector_sink = nullptr;

@@ -167,10 +167,12 @@ TEST_CASE("a live session of the free flyer's mission allocates nothing per tick
   options.out_dir = test::scratchPath("live_allocation");
   std::size_t allocations = 0;
   long long counted = 0;
-  // From the end of tick 0 (the log's header, the adapter's groups) to the end of the last tick.
+  // From the end of tick 0 (the log's header, the adapter's groups) to the end of the last tick, on the loop's
+  // thread: other threads (the file writer) may allocate for themselves (under a heavy load the sanitizer pass once
+  // counted 3 over all threads; this test alone counted 0).
   options.after_tick = [&](const LiveTick& tick) {
     if (tick.k > 0) allocations += test::stopCountingAllocations(), ++counted;
-    test::startCountingAllocations();
+    test::startCountingAllocations(true);
   };
   const LiveResult result = runLive(c, options);
   test::stopCountingAllocations();

@@ -541,11 +541,7 @@ bool cylinderTriangle(const FclObject::Impl& cylinder, const Pose& pose, const f
     g = over_rim;
     return true;
   }
-  g.witness_a = g.c_a;
-  g.witness_b = g.c_b;
-  g.H.setZero();
-  g.free_count = 0;
-  g.exact = false;
+  fixedWitness(g);
   return true;
 }
 

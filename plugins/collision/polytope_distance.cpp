@@ -260,11 +260,7 @@ bool polytopeOverlap(const PolytopeView& a, const PolytopeView& b, PairGeometry&
   }
   out.distance = best.f;
   out.normal = n;
-  out.witness_a = out.c_a;
-  out.witness_b = out.c_b;
-  out.H.setZero();
-  out.free_count = 0;
-  out.exact = false;
+  fixedWitness(out);
   return true;
 }
 

@@ -46,6 +46,15 @@ struct PolytopeView {
   Pose pose;                                  ///< own frame in the world
 };
 
+/// Marks g as a fixed-witness pair: witnesses at the Jacobian points c_a, c_b, no second-order terms (H = 0).
+inline void fixedWitness(PairGeometry& g) {
+  g.witness_a = g.c_a;
+  g.witness_b = g.c_b;
+  g.H.setZero();
+  g.free_count = 0;
+  g.exact = false;
+}
+
 /// The view of a stored polytope at a pose.
 PolytopeView viewOf(const Polytope& polytope, const Pose& pose);
 

@@ -9,6 +9,7 @@
 // Newton on the sphere). Every candidate is a unit n, so f(candidate) ≤ sd, and the best of them is sd once the one
 // of the maximiser's kind is found.
 #include "support_distance.hpp"
+#include "polytope_distance.hpp"
 
 #include <algorithm>
 #include <array>
@@ -363,28 +364,12 @@ void segmentHullApart(const Eigen::Vector3d& q0, const Eigen::Vector3d& q1, cons
                       PairGeometry& out) {
   double best = std::numeric_limits<double>::infinity();
   Eigen::Vector3d a_local = q0, b_local = q0;
-  auto consider = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    const double d = (a - b).norm();
-    if (d < best) best = d, a_local = a, b_local = b;
-  };
-  for (std::size_t f = 0; f < hull.triangles.size(); ++f) {
-    const auto& t = hull.triangles[f];
-    const Eigen::Vector3d* v[3] = {&hull.vertices[static_cast<std::size_t>(t[0])], &hull.vertices[static_cast<std::size_t>(t[1])],
-                                   &hull.vertices[static_cast<std::size_t>(t[2])]};
-    for (int k = 0; k < 3; ++k) {
-      double s = 0.0, u = 0.0;
-      const Eigen::Vector3d& e0 = *v[k];
-      const Eigen::Vector3d& e1 = *v[(k + 1) % 3];
-      closestSegmentParameters(q0, q1, e0, e1, s, u);
-      consider(q0 + s * (q1 - q0), e0 + u * (e1 - e0));
-    }
-    const Eigen::Vector3d n = hull.planes[f].head<3>();
-    for (const Eigen::Vector3d* q : {&q0, &q1}) {
-      const Eigen::Vector3d foot = *q - n.dot(*q - *v[0]) * n;
-      bool inside = true;  // the foot within the triangle: on the inner side of its three edges
-      for (int k = 0; k < 3 && inside; ++k) inside = n.dot((*v[(k + 1) % 3] - *v[k]).cross(foot - *v[k])) >= 0.0;
-      if (inside) consider(*q, foot);
-    }
+  for (const auto& t : hull.triangles) {
+    Eigen::Vector3d on_segment, on_triangle;
+    const double d = segmentTriangleApart(q0, q1, hull.vertices[static_cast<std::size_t>(t[0])],
+                                          hull.vertices[static_cast<std::size_t>(t[1])],
+                                          hull.vertices[static_cast<std::size_t>(t[2])], on_segment, on_triangle);
+    if (d < best) best = d, a_local = on_segment, b_local = on_triangle;
   }
   out.distance = best;
   if (best > 1e-12) out.normal = pose.R * (a_local - b_local) / best;

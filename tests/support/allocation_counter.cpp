@@ -7,9 +7,12 @@
 
 namespace {
 std::atomic<bool> g_counting{false};
+std::atomic<bool> g_this_thread_only{false};
 std::atomic<std::size_t> g_allocations{0};
+thread_local bool t_counted = false;  // the thread that started counting with this_thread_only
 inline void count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (g_counting.load(std::memory_order_relaxed) && (!g_this_thread_only.load(std::memory_order_relaxed) || t_counted))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
 
@@ -71,13 +74,16 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
 
 namespace rmpkit::test {
 
-void startCountingAllocations() {
+void startCountingAllocations(bool this_thread_only) {
   g_allocations.store(0);
+  t_counted = this_thread_only;
+  g_this_thread_only.store(this_thread_only);
   g_counting.store(true);
 }
 
 std::size_t stopCountingAllocations() {
   g_counting.store(false);
+  t_counted = false;
   return g_allocations.load();
 }
 
