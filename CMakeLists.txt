@@ -46,24 +46,15 @@ endif()
 
 # Compile options, after the build type's, for what is slow to compile and not part of the control step: the test
 # binaries' own code (their test cases and Catch2's main), the Python bindings, the CLI and the viewer's server.
-# tools/run_tests.sh gives its sanitizer build -O0 there (clang compiles them instrumented 2.5 to 3 times faster than
-# at -O1); the framework's core, the plugins, the conformance kit and the test support keep -O1.
+# tools/run_tests.sh gives its sanitizer build "-O0 -fvisibility-inlines-hidden" there (clang compiles them
+# instrumented 2.5 to 3 times faster than at -O1); the framework's core, the plugins, the conformance kit and the test
+# support keep -O1. The inline functions must be hidden: an executable's -O0 copies of Eigen's inline functions
+# otherwise take the place of the libraries' own (ELF interposition), and the closed loops ran 5 to 7 times slower.
 set(RMPKIT_FAST_BUILD_FLAGS "" CACHE STRING "Compile options for the tests, bindings, CLI and viewer server, e.g. -O0")
 separate_arguments(RMPKIT_FAST_BUILD_OPTIONS UNIX_COMMAND "${RMPKIT_FAST_BUILD_FLAGS}")
 # rmpkit_fast_build(target): RMPKIT_FAST_BUILD_OPTIONS for the target's sources.
 function(rmpkit_fast_build target)
   target_compile_options(${target} PRIVATE ${RMPKIT_FAST_BUILD_OPTIONS})
-endfunction()
-# rmpkit_keep_optimised(target source...): these sources of a fast-built target keep the build type's optimisation:
-# test files whose closed loops run long in their own code (the framework's inline code instantiated there), which
-# ran 4 to 9 times slower at -O0 under the sanitizers.
-function(rmpkit_keep_optimised target)
-  if(NOT RMPKIT_FAST_BUILD_OPTIONS)
-    return()
-  endif()
-  string(TOUPPER "${CMAKE_BUILD_TYPE}" config)
-  string(REGEX MATCH "-O[0-3gsz]" optimisation "${CMAKE_CXX_FLAGS_${config}}")
-  set_source_files_properties(${ARGN} TARGET_DIRECTORY ${target} PROPERTIES COMPILE_OPTIONS "${optimisation}")
 endfunction()
 
 if(RMPKIT_BUILD_FUZZERS)

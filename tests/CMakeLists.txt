@@ -77,7 +77,6 @@ add_executable(rmpkit_tests
 )
 target_link_libraries(rmpkit_tests PRIVATE rmpkit_test_main rmpkit_test_support rmpkit_kdl_oracle urdfdom::urdfdom_model)
 rmpkit_fast_build(rmpkit_tests)
-rmpkit_keep_optimised(rmpkit_tests test_study.cpp test_closed_loop.cpp test_inspection.cpp test_allocation.cpp test_inverse_kinematics.cpp)
 add_dependencies(rmpkit_tests rmpkit rmpkit_robot_loop)
 add_subdirectory(plugins)
 add_subdirectory(campaigns)

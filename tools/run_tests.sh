@@ -74,15 +74,16 @@ if [[ $sanitize -eq 1 ]]; then
   # then the fuzzer. Warnings are enforced by the GCC build.
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer build (clang), with the fuzzer =="
   # -O1 and line tables only: the sanitizers' usual setting, with file:line in their stack traces; the tests' own
-  # code, the Python bindings, the CLI and the viewer's server at -O0 (RMPKIT_FAST_BUILD_FLAGS: clang compiles them
-  # instrumented 2.5 to 3 times faster so; the control step's code keeps -O1). The long
+  # code, the Python bindings, the CLI and the viewer's server at -O0 with their inline functions hidden
+  # (RMPKIT_FAST_BUILD_FLAGS, CMakeLists.txt: clang compiles them instrumented 2.5 to 3 times faster so; the control
+  # step's code keeps -O1). The long
   # closed-loop tests draw fewer samples here (RMPKIT_QUICK_TESTS, tests/support/test_support.hpp): this pass
   # looks for memory and undefined-behaviour errors; the plain pass checked the statistics on the full counts.
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   export RMPKIT_QUICK_TESTS=1
   build_and_test build-sanitize -DCMAKE_CXX_COMPILER=clang++ -DRMPKIT_SANITIZE=ON -DRMPKIT_BUILD_FUZZERS=ON \
                  -DRMPKIT_WARNINGS_AS_ERRORS=OFF -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only -DNDEBUG" \
-                 -DRMPKIT_FAST_BUILD_FLAGS=-O0
+                 -DRMPKIT_FAST_BUILD_FLAGS="-O0 -fvisibility-inlines-hidden"
   fuzz
 else
   build_and_test build -DRMPKIT_BUILD_BENCHMARKS=ON

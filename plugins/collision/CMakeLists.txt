@@ -16,7 +16,6 @@ rmpkit_add_plugin(collision
   LINK_LIBRARIES rmpkit_collision_map)
 if(TARGET test_collision)
   target_link_libraries(test_collision PRIVATE rmpkit_collision_map)
-  rmpkit_keep_optimised(test_collision test_collision_loop.cpp test_fcl_distance.cpp test_pair_planning.cpp)
   # The trees of the tests hang rmp/collision_avoidance (loaded by id) below the map.
   add_dependencies(test_collision rmpkit_plugin_collision_avoidance)
 endif()

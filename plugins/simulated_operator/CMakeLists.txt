@@ -4,6 +4,3 @@ rmpkit_add_plugin(simulated_operator
   SOURCES simulated_operator.cpp operator_params.cpp operator_state.cpp human_operator.cpp human_model.cpp transitions.cpp
   TESTS test_simulated_operator.cpp test_human_model.cpp human_model.cpp
   LINK_LIBRARIES rmpkit::experiments)
-if(TARGET test_simulated_operator)
-  rmpkit_keep_optimised(test_simulated_operator human_model.cpp test_human_model.cpp)  # the human model's long samples
-endif()
