@@ -51,17 +51,21 @@ std::size_t allocationsOver(const RmpTree& tree, TreeData& data, const RobotMode
 }  // namespace
 
 TEST_CASE("the allocation counter counts every thread, or with this_thread_only the calling thread alone", "[allocation]") {
-  // Another thread makes two allocations (a vector and its elements) while this one makes one.
+  // Another thread makes two allocations (a vector and its elements) while this one makes one. The other thread
+  // runs and allocates once before the count starts: its start-up allocates too (under ASan, 3 more).
   for (const bool this_thread_only : {false, true}) {
     std::atomic<int> stage{0};
     std::thread other([&] {
-      while (stage.load() == 0) std::this_thread::yield();
+      auto warm_up = std::make_unique<std::vector<int>>(100, 1);
+      stage.store(1);
+      while (stage.load() == 1) std::this_thread::yield();
       auto values = std::make_unique<std::vector<int>>(100, 1);
-      stage.store(values->size() == 100 ? 2 : 3);
+      stage.store(values->size() == warm_up->size() ? 3 : 4);
     });
+    while (stage.load() == 0) std::this_thread::yield();
     test::startCountingAllocations(this_thread_only);
-    stage.store(1);
-    while (stage.load() == 1) std::this_thread::yield();
+    stage.store(2);
+    while (stage.load() == 2) std::this_thread::yield();
     auto own = std::make_unique<int>(3);
     const std::size_t counted = test::stopCountingAllocations();
     other.join();

@@ -182,6 +182,10 @@ bool crossOnGaussMap(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const E
   return cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0;
 }
 
+/// Whether edge i is in a DepthAxes mask: bit i of the first 32 edges; an edge past them (a hull's, a prism's) only
+/// where the mask is the default, every edge.
+bool inMask(unsigned mask, int i) { return i < 32 ? (mask >> i & 1u) != 0u : mask == ~0u; }
+
 /// The best candidate so far: f, its n, and where it came from (0: a face of a, 1: of b, 2: edges edge_a, edge_b).
 struct Best {
   double f = -std::numeric_limits<double>::infinity();
@@ -218,7 +222,7 @@ bool edgeCandidates(const PolytopeView& a, const PolytopeView& b, const DepthAxe
         int ia = 0, ib = 0;
         const double f = -maxAlong(a, -sign * n, ia) - maxAlong(b, sign * n, ib);
         if (f > 0.0) return false;
-        if (f > best.f && (depth.b_edges >> j & 1u) && (depth.a_edges >> i & 1u)) best.f = f, best.n = sign * n, best.kind = 2, best.edge_a = i, best.edge_b = j;
+        if (f > best.f && inMask(depth.b_edges, j) && inMask(depth.a_edges, i)) best.f = f, best.n = sign * n, best.kind = 2, best.edge_a = i, best.edge_b = j;
       }
     }
   }
