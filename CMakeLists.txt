@@ -50,6 +50,8 @@ endif()
 # instrumented 2.5 to 3 times faster than at -O1); the framework's core, the plugins, the conformance kit and the test
 # support keep -O1. The inline functions must be hidden: an executable's -O0 copies of Eigen's inline functions
 # otherwise take the place of the libraries' own (ELF interposition), and the closed loops ran 5 to 7 times slower.
+# A binary that links a static library of product code (the collision plugin's, the campaigns') is not fast-built:
+# there the linker keeps one copy of each inline function, the test files' -O0 one.
 set(RMPKIT_FAST_BUILD_FLAGS "" CACHE STRING "Compile options for the tests, bindings, CLI and viewer server, e.g. -O0")
 separate_arguments(RMPKIT_FAST_BUILD_OPTIONS UNIX_COMMAND "${RMPKIT_FAST_BUILD_FLAGS}")
 # rmpkit_fast_build(target): RMPKIT_FAST_BUILD_OPTIONS for the target's sources.

@@ -12,6 +12,5 @@ add_dependencies(rmpkit_campaign rmpkit_plugins)
 
 add_executable(rmpkit_campaign_tests test_campaign.cpp)
 target_link_libraries(rmpkit_campaign_tests PRIVATE rmpkit_test_main rmpkit_campaigns)
-rmpkit_fast_build(rmpkit_campaign_tests)
 add_dependencies(rmpkit_campaign_tests rmpkit_plugins)
 catch_discover_tests(rmpkit_campaign_tests TEST_PREFIX "campaign: " EXTRA_ARGS --warn NoTests)
