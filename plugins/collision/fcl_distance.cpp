@@ -663,6 +663,27 @@ void swapSides(PairGeometry& g) {
   std::swap(g.witness_a, g.witness_b);
 }
 
+/// A mesh (a or b, kept as triangles) cut by a box, hull, capsule, cylinder or mesh: the deepest triangle's overlap
+/// (meshOverlap, meshMeshOverlap), a as a. False where no triangle overlaps (touching).
+bool anyMeshOverlap(const FclObject::Impl& a, const Pose& pose_a, const FclObject::Impl& b, const Pose& pose_b,
+                    PairGeometry& out) {
+  if (a.is_mesh && b.is_mesh) return meshMeshOverlap(a, pose_a, b, pose_b, out);
+  if (b.is_mesh) return meshOverlap(b, pose_b, a, pose_a, out);
+  if (!meshOverlap(a, pose_a, b, pose_b, out)) return false;
+  swapSides(out);
+  return true;
+}
+
+/// Two polytopes (a box or hull and a hull) overlapping: exact by the separating-axis test, not FCL's EPA (which read
+/// a cylinder against a cube's hull up to 7.6 cm wrong); a cylinder against a hull as its circumscribed prism. False
+/// for other pairs, or where no axis gives an overlap.
+bool polytopePairOverlap(const FclObject::Impl& a, const Pose& pose_a, const FclObject::Impl& b, const Pose& pose_b,
+                         PairGeometry& out) {
+  const Polytope* polytope_a = a.polytope ? a.polytope.get() : b.hull ? a.prism.get() : nullptr;
+  const Polytope* polytope_b = b.polytope ? b.polytope.get() : a.hull ? b.prism.get() : nullptr;
+  return polytope_a && polytope_b && polytopeOverlap(viewOf(*polytope_a, pose_a), viewOf(*polytope_b, pose_b), out);
+}
+
 bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pose& pose_b, FclScratch& scratch,
            PairGeometry& out, bool reference) {
   auto& s = scratch.impl();
@@ -697,30 +718,14 @@ bool query(const FclObject& a, const Pose& pose_a, const FclObject& b, const Pos
   const FclObject& second = swap ? a : b;
   const double d = fclSeparation(first, transform(pose_first), second, transform(pose_second), s, reference);
   if (mesh && d <= 0.0) {
-    // A mesh cut by a box, hull, capsule, cylinder or mesh: the deepest triangle's overlap; else (touching) FCL's 0
-    // with the last normal.
-    if (a.impl().is_mesh && b.impl().is_mesh) {
-      if (meshMeshOverlap(a.impl(), pose_a, b.impl(), pose_b, out)) return true;
-    } else {
-      const bool mesh_is_a = a.impl().is_mesh;
-      if (meshOverlap(mesh_is_a ? a.impl() : b.impl(), mesh_is_a ? pose_a : pose_b, mesh_is_a ? b.impl() : a.impl(),
-                      mesh_is_a ? pose_b : pose_a, out)) {
-        if (mesh_is_a) swapSides(out);
-        return true;
-      }
-    }
+    if (anyMeshOverlap(a.impl(), pose_a, b.impl(), pose_b, out)) return true;
     out.distance = 0.0;
     out.c_a = out.witness_a = pose_a.t;
     out.c_b = out.witness_b = pose_b.t;
     return false;
   }
   if (d < 0.0) {
-    // Two polytopes (a box or hull and a hull): exact by the separating-axis test, not FCL's EPA (which read a
-    // cylinder against a cube's hull up to 7.6 cm wrong); a cylinder against a hull as its circumscribed prism.
-    const Polytope* polytope_a = a.impl().polytope ? a.impl().polytope.get() : b.impl().hull ? a.impl().prism.get() : nullptr;
-    const Polytope* polytope_b = b.impl().polytope ? b.impl().polytope.get() : a.impl().hull ? b.impl().prism.get() : nullptr;
-    if (polytope_a && polytope_b && polytopeOverlap(viewOf(*polytope_a, pose_a), viewOf(*polytope_b, pose_b), out))
-      return true;
+    if (polytopePairOverlap(a.impl(), pose_a, b.impl(), pose_b, out)) return true;
     overlapGeometry(a, pose_a, b, pose_b, s, reference, out);
     return true;
   }
