@@ -303,19 +303,23 @@ std::uint64_t combinedChecksum(const std::vector<RunRecord>& records) {
 
 namespace {
 
-/// Resident memory (KiB) from /proc/self/statm, read with open/read into a stack buffer (no allocation).
+/// Anonymous resident memory (KiB): RssAnon of /proc/self/status, read with open/read into a stack buffer (no
+/// allocation). Not the whole resident set: code and file pages run or read for the first time late in a run (a
+/// sanitizer build's larger code reaches new ones after thousands of steps) are mapped files, not memory the run holds.
 long long residentKib() {
-  char buffer[256] = {};
-  const int fd = ::open("/proc/self/statm", O_RDONLY);
+  char buffer[4096] = {};
+  const int fd = ::open("/proc/self/status", O_RDONLY);
   if (fd < 0) return -1;
   const ssize_t n = ::read(fd, buffer, sizeof(buffer) - 1);
   ::close(fd);
   if (n <= 0) return -1;
-  const char* p = std::strchr(buffer, ' ');  // size, then resident (pages)
-  if (p == nullptr) return -1;
-  long long pages = 0;
-  std::from_chars(p + 1, buffer + n, pages);
-  return pages * (::sysconf(_SC_PAGESIZE) / 1024);
+  const char* line = std::strstr(buffer, "\nRssAnon:");
+  if (line == nullptr) return -1;
+  const char* digits = line + std::strlen("\nRssAnon:");
+  while (*digits == ' ' || *digits == '\t') ++digits;
+  long long kib = -1;
+  std::from_chars(digits, buffer + n, kib);
+  return kib;
 }
 
 /// The world's period: the longest obstacle period, which every other one must divide; throws Error otherwise.
@@ -364,7 +368,7 @@ double relativeChange(const Eigen::MatrixBase<Now>& now, const Eigen::MatrixBase
 }  // namespace
 
 bool LongRunResult::rssFlat() const {
-  const std::size_t from = rss_kib.size() > 1 ? 1 : 0;
+  const std::size_t from = std::min(rss_from_sample, rss_kib.empty() ? 0 : rss_kib.size() - 1);
   for (std::size_t i = from; i < rss_kib.size(); ++i)
     if (rss_kib[i].second != rss_kib[from].second) return false;
   return true;
@@ -376,9 +380,13 @@ std::string LongRunResult::failures() const {
   std::string text;
   auto add = [&](const std::string& line) { text += line + "\n"; };
   if (allocations > 0) add(std::to_string(allocations) + " heap allocations during the steps");
-  if (!rssFlat())
+  if (!rssFlat()) {
+    std::string samples;
+    for (const auto& [step, kib] : rss_kib) samples += " " + std::to_string(kib) + " (" + std::to_string(step) + ")";
+    const std::size_t from = std::min(rss_from_sample, rss_kib.empty() ? 0 : rss_kib.size() - 1);
     add("resident memory changed after the sample at step " +
-        std::to_string(rss_kib.size() > 1 ? rss_kib[1].first : 0LL));
+        std::to_string(rss_kib.empty() ? 0LL : rss_kib[from].first) + ": KiB (step)" + samples);
+  }
   if (metric_drift > kDriftTolerance || force_drift > kDriftTolerance || acceleration_drift > kDriftTolerance ||
       state_drift > kDriftTolerance)
     add("drift between steps " + std::to_string(begin_step) + " and " + std::to_string(end_step) + " above " +
@@ -423,6 +431,7 @@ LongRunResult runLongRun(const LongRunOptions& options, const std::function<void
   long long next_change_period = 1;
   result.period_changes.reserve(64);  // periods 1, 2, 4, ...: at most 63 below 2⁶³ steps
   result.rss_kib.reserve(12);
+  result.rss_from_sample = options.memory_settle_samples;
   result.rss_kib.emplace_back(0, residentKib());
   const auto start_time = std::chrono::steady_clock::now();
   for (long long from = 0; from < options.steps; from += segment) {
@@ -648,7 +657,7 @@ int longRunCommand(const std::vector<std::string>& args, std::ostream& out, std:
   out << "steps:                    " << r.steps << " of tests/campaigns/panda_orbits.yaml (dt " << r.dt
       << " s; the world repeats every " << r.period << " s = " << r.period_steps << " steps)\n";
   out << "allocations in the steps: " << r.allocations << "\n";
-  out << "resident memory (KiB):   ";
+  out << "anonymous resident (KiB): ";
   for (const auto& [step, kib] : r.rss_kib) out << " " << kib << " (" << step << ")";
   out << (r.rssFlat() ? "; flat" : "; NOT flat") << "\n";
   out << std::scientific << std::setprecision(2);

@@ -80,6 +80,8 @@ std::uint64_t combinedChecksum(const std::vector<RunRecord>& records);
 struct LongRunOptions {
   long long steps = 1000000;        ///< control steps (dt of tests/campaigns/panda_orbits.yaml, 2 ms)
   long long settle_steps = 100000;  ///< the phase-0 state compared with the last is the first at or after this step
+  /// Resident memory must stay the same from this sample on (sample k is after k·steps/10 steps).
+  std::size_t memory_settle_samples = 1;
 };
 
 /// What the long run measured.
@@ -89,8 +91,9 @@ struct LongRunResult {
   double period = 0.0;                               ///< s: the world's period (the longest obstacle period)
   long long period_steps = 0;                        ///< steps per period
   std::size_t allocations = 0;                       ///< heap allocations during all steps (must be 0)
-  /// (step, resident memory in KiB): before the first step, then after every steps/10 steps
+  /// (step, anonymous resident memory (RssAnon) in KiB): before the first step, then after every steps/10 steps
   std::vector<std::pair<long long, long long>> rss_kib;
+  std::size_t rss_from_sample = 1;                   ///< the sample from which rss_kib must not change
   long long begin_step = 0, end_step = 0;            ///< the two steps at phase 0 whose states are compared
   double metric_drift = 0.0;        ///< ‖M(end) − M(begin)‖_F / max(‖M(begin)‖_F, 1), M the root metric (pulled back)
   double force_drift = 0.0;         ///< ‖f(end) − f(begin)‖ / max(‖f(begin)‖, 1), f the root force
@@ -105,7 +108,7 @@ struct LongRunResult {
   double metric_norm = 0.0, force_norm = 0.0;  ///< ‖M(begin)‖_F and ‖f(begin)‖ of the root
   long long position_violations = 0, velocity_violations = 0, non_finite_steps = 0, fault_steps = 0;
   double wall_time_s = 0.0;
-  /// Whether resident memory stayed the same from the sample after the first steps/10 steps on.
+  /// Whether anonymous resident memory stayed the same from sample rss_from_sample on.
   bool rssFlat() const;
   /// Whether anything was counted that must not be, or the drift exceeds kDriftTolerance.
   bool failed() const;

@@ -90,6 +90,16 @@ TEST_CASE("long run: moving obstacles, no allocation in the steps, flat memory, 
   LongRunOptions options;
   options.steps = 44000;
   options.settle_steps = options.steps - 4000;
+  // Under AddressSanitizer the anonymous memory grows by 16-20 KiB between steps 4400 and 8800 with no allocation
+  // (measured; the plain build's does not change from step 0): the shadow of stack and pages the transient first
+  // reaches. Flat from the second sample there.
+#if defined(__SANITIZE_ADDRESS__)
+  options.memory_settle_samples = 2;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  options.memory_settle_samples = 2;
+#endif
+#endif
   const LongRunResult result = runLongRun(options);
   INFO(result.failures());
   CHECK(result.allocations == 0);
@@ -107,6 +117,21 @@ TEST_CASE("long run: moving obstacles, no allocation in the steps, flat memory, 
   // The arm moves with the obstacles: the root metric at phase 0 changed from period 0 to period 1.
   REQUIRE_FALSE(result.period_changes.empty());
   CHECK(result.period_changes.front().second > 1e-6);
+}
+
+TEST_CASE("long run: memory is flat only when no sample from the settled one on differs, and the failure lists them",
+          "[campaign]") {
+  LongRunResult result;
+  result.rss_kib = {{0, 100}, {10, 104}, {20, 108}, {30, 108}};
+  result.rss_from_sample = 1;
+  CHECK_FALSE(result.rssFlat());
+  CHECK_THAT(result.failures(), Catch::Contains("resident memory changed after the sample at step 10: KiB (step) "
+                                                "100 (0) 104 (10) 108 (20) 108 (30)"));
+  result.rss_from_sample = 2;
+  CHECK(result.rssFlat());
+  CHECK_THAT(result.failures(), !Catch::Contains("resident memory"));
+  result.rss_kib.back().second = 107;  // a fall is a change too
+  CHECK_FALSE(result.rssFlat());
 }
 
 TEST_CASE("random worlds: obstacle centres lie within the distance of the hand's path, clear of start and target",
