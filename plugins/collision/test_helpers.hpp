@@ -1,4 +1,4 @@
-// Helpers shared by the collision tests: the Panda's ready pose, worlds through the real loader, maps by YAML, probe
+// Helpers shared by the collision tests: primitive shapes, the Panda's ready pose, worlds through the real loader, maps by YAML, probe
 // bodies, obstacles and cube meshes.
 #pragma once
 
@@ -9,11 +9,54 @@
 #include <vector>
 
 #include "collision_map.hpp"
+#include "fcl_distance.hpp"
+#include "geometry.hpp"
 #include "rmpkit/configuration.hpp"
 #include "support/plugin_test.hpp"
 #include "support/test_support.hpp"
 
 namespace rmpkit::collision::test_helpers {
+
+/// A sphere of radius r (m), its bound computed.
+inline Shape sphereShape(double r) {
+  Shape s;
+  s.kind = Shape::Kind::Sphere, s.radius = r;
+  computeBound(s);
+  return s;
+}
+
+/// A capsule of radius r and core half-length half_length (m) along its z axis, its bound computed.
+inline Shape capsuleShape(double r, double half_length) {
+  Shape s;
+  s.kind = Shape::Kind::Capsule, s.radius = r, s.half_length = half_length;
+  computeBound(s);
+  return s;
+}
+
+/// A cylinder of radius r and half-length half_length (m) along its z axis, its bound computed.
+inline Shape cylinderShape(double r, double half_length) {
+  Shape s = capsuleShape(r, half_length);
+  s.kind = Shape::Kind::Cylinder;
+  computeBound(s);
+  return s;
+}
+
+/// A box of these half sizes (m), its bound computed.
+inline Shape boxShape(const Eigen::Vector3d& half) {
+  Shape s;
+  s.kind = Shape::Kind::Box, s.half_size = half;
+  computeBound(s);
+  return s;
+}
+
+/// fclDistance of a (at pose pa) and b (at pb), with a fallback normal (0.6, 0, 0.8) that no answer of the tests equals.
+inline PairGeometry fclPair(const FclObject& a, const Pose& pa, const FclObject& b, const Pose& pb) {
+  FclScratch scratch;
+  PairGeometry g;
+  g.normal = Eigen::Vector3d(0.6, 0.0, 0.8);
+  fclDistance(a, pa, b, pb, scratch, g);
+  return g;
+}
 
 /// The Panda's ready pose (rad).
 inline const Eigen::VectorXd& readyPose() {

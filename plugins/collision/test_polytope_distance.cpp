@@ -21,26 +21,6 @@ using namespace rmpkit::collision::test_helpers;
 
 namespace {
 
-Shape boxShape(const Eigen::Vector3d& half) {
-  Shape s;
-  s.kind = Shape::Kind::Box, s.half_size = half;
-  computeBound(s);
-  return s;
-}
-
-Shape capsuleShape(double r, double half_length) {
-  Shape s;
-  s.kind = Shape::Kind::Capsule, s.radius = r, s.half_length = half_length;
-  computeBound(s);
-  return s;
-}
-
-Shape cylinderShape(double r, double half_length) {
-  Shape s = capsuleShape(r, half_length);
-  s.kind = Shape::Kind::Cylinder;
-  return s;
-}
-
 /// A mesh shape of these vertices and triangles, kept as triangles (hull false) or as its hull.
 Shape meshOf(const std::vector<Eigen::Vector3d>& vertices, const std::vector<std::array<int, 3>>& triangles, bool hull) {
   auto mesh = std::make_shared<TriangleMesh>();
@@ -67,15 +47,6 @@ Shape cubeMesh(double h, bool hull) {
 
 Eigen::Matrix3d rotation(double angle, const Eigen::Vector3d& axis) {
   return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
-}
-
-/// fclDistance with a fallback normal that no answer here equals.
-PairGeometry fclPair(const FclObject& a, const Pose& pa, const FclObject& b, const Pose& pb) {
-  FclScratch scratch;
-  PairGeometry g;
-  g.normal = Eigen::Vector3d(0.6, 0.0, 0.8);
-  fclDistance(a, pa, b, pb, scratch, g);
-  return g;
 }
 
 /// a moved by −d n (out along the normal by the depth) plus `more` (m): FCL's signed distance of the moved pair.

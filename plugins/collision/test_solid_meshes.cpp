@@ -50,26 +50,10 @@ std::string lShapeObj(bool open) {
   return writeObj(open ? "l_open.obj" : "l_closed.obj", v, t);
 }
 
-Shape sphereShape(double r) {
-  Shape s;
-  s.kind = Shape::Kind::Sphere, s.radius = r;
-  computeBound(s);
-  return s;
-}
-
 Shape solidShape(const std::string& file, bool hull) {
   Shape s = meshShape(std::make_shared<const TriangleMesh>(loadMesh(file)), hull);
   computeBound(s);
   return s;
-}
-
-/// fclDistance of a (at pose pa) and b (at pb), with a fallback normal that no answer here equals.
-PairGeometry query(const FclObject& a, const Pose& pa, const FclObject& b, const Pose& pb) {
-  FclScratch scratch;
-  PairGeometry g;
-  g.normal = Eigen::Vector3d(0.6, 0.0, 0.8);
-  fclDistance(a, pa, b, pb, scratch, g);
-  return g;
 }
 
 const Eigen::Matrix3d& turn() {
@@ -177,13 +161,13 @@ TEST_CASE("a sphere against a cube as a hull and as a closed mesh: apart, touchi
       const FclObject sphere(sphereShape(c.radius));
       const Pose at{Eigen::Matrix3d::Identity(), turn() * c.centre + t};
       INFO((hull ? "hull, " : "mesh, ") << c.what);
-      const PairGeometry g = query(sphere, at, fcl_cube, cube_pose);
+      const PairGeometry g = fclPair(sphere, at, fcl_cube, cube_pose);
       CHECK(g.distance == Approx(c.distance).margin(1e-9));
       CHECK((g.normal - out).norm() < 1e-9);
       const Eigen::Vector3d face_point = turn() * Eigen::Vector3d(0.05, c.centre.y(), c.centre.z()) + t;
       CHECK((g.witness_b - face_point).norm() < 1e-9);
       CHECK((g.witness_a - (at.t - c.radius * out)).norm() < 1e-9);
-      const PairGeometry swapped = query(fcl_cube, cube_pose, sphere, at);
+      const PairGeometry swapped = fclPair(fcl_cube, cube_pose, sphere, at);
       CHECK(swapped.distance == Approx(c.distance).margin(1e-9));
       CHECK((swapped.normal + out).norm() < 1e-9);
       CHECK((swapped.witness_a - face_point).norm() < 1e-9);
@@ -206,39 +190,39 @@ TEST_CASE("inside the closed L-shaped mesh and inside its hull: depths and direc
   const FclObject box(box_shape);
   const Pose box_at{turn(), turn() * Eigen::Vector3d(1.6, 0.7, 0.5) + t};  // aligned with the L
   SECTION("a sphere in the lower arm: 0.3 m below the face y = 1 of the mesh, 0.4 m inside the hull's face x = 2") {
-    const PairGeometry in_mesh = query(sphere, world({1.6, 0.7, 0.5}), mesh, l_pose);
+    const PairGeometry in_mesh = fclPair(sphere, world({1.6, 0.7, 0.5}), mesh, l_pose);
     CHECK(in_mesh.distance == Approx(-0.4).margin(1e-9));
     CHECK((in_mesh.normal - direction({0, 1, 0})).norm() < 1e-9);
-    const PairGeometry in_hull = query(sphere, world({1.6, 0.7, 0.5}), hull, l_pose);
+    const PairGeometry in_hull = fclPair(sphere, world({1.6, 0.7, 0.5}), hull, l_pose);
     CHECK(in_hull.distance == Approx(-0.5).margin(1e-9));
     CHECK((in_hull.normal - direction({1, 0, 0})).norm() < 1e-9);
   }
   SECTION("a sphere in the notch: 0.3 m from the mesh's face x = 1, inside the hull by (3 − 2.75)/√2") {
-    const PairGeometry in_notch = query(sphere, world({1.3, 1.45, 0.5}), mesh, l_pose);
+    const PairGeometry in_notch = fclPair(sphere, world({1.3, 1.45, 0.5}), mesh, l_pose);
     CHECK(in_notch.distance == Approx(0.2).margin(1e-9));
     CHECK((in_notch.normal - direction({1, 0, 0})).norm() < 1e-9);
-    const PairGeometry in_hull = query(sphere, world({1.3, 1.45, 0.5}), hull, l_pose);
+    const PairGeometry in_hull = fclPair(sphere, world({1.3, 1.45, 0.5}), hull, l_pose);
     CHECK(in_hull.distance == Approx(-0.25 / std::sqrt(2.0) - 0.1).margin(1e-9));
     CHECK((in_hull.normal - direction({1, 1, 0})).norm() < 1e-9);
   }
   SECTION("a box wholly inside the mesh: minus its 0.25 m gap to the face y = 1, pushed towards it") {
     for (const bool box_first : {true, false}) {
-      const PairGeometry g = box_first ? query(box, box_at, mesh, l_pose) : query(mesh, l_pose, box, box_at);
+      const PairGeometry g = box_first ? fclPair(box, box_at, mesh, l_pose) : fclPair(mesh, l_pose, box, box_at);
       INFO((box_first ? "box first" : "mesh first"));
       CHECK(g.distance == Approx(-0.25).margin(1e-9));
       CHECK((g.normal - (box_first ? 1.0 : -1.0) * direction({0, 1, 0})).norm() < 1e-9);
     }
   }
   SECTION("the same box in the hull: EPA's depth 0.45 m through the face x = 2") {
-    const PairGeometry g = query(box, box_at, hull, l_pose);
+    const PairGeometry g = fclPair(box, box_at, hull, l_pose);
     CHECK(g.distance == Approx(-0.45).margin(1e-6));
     CHECK((g.normal - direction({1, 0, 0})).norm() < 1e-6);
   }
   SECTION("an open mesh has no inside: the box and the sphere read their gaps to its surface as distances") {
-    const PairGeometry g = query(box, box_at, open, l_pose);
+    const PairGeometry g = fclPair(box, box_at, open, l_pose);
     CHECK(g.distance == Approx(0.25).margin(1e-9));
     CHECK((g.normal + direction({0, 1, 0})).norm() < 1e-9);
-    const PairGeometry s = query(sphere, world({1.6, 0.7, 0.5}), open, l_pose);
+    const PairGeometry s = fclPair(sphere, world({1.6, 0.7, 0.5}), open, l_pose);
     CHECK(s.distance == Approx(0.2).margin(1e-9));
   }
 }

@@ -16,33 +16,10 @@
 
 using namespace rmpkit;
 using namespace rmpkit::collision;
+using namespace rmpkit::collision::test_helpers;
 
 namespace {
 
-Shape sphere(double r) {
-  Shape s;
-  s.kind = Shape::Kind::Sphere, s.radius = r;
-  computeBound(s);
-  return s;
-}
-Shape capsule(double r, double half_length) {
-  Shape s;
-  s.kind = Shape::Kind::Capsule, s.radius = r, s.half_length = half_length;
-  computeBound(s);
-  return s;
-}
-Shape cylinder(double r, double half_length) {
-  Shape s;
-  s.kind = Shape::Kind::Cylinder, s.radius = r, s.half_length = half_length;
-  computeBound(s);
-  return s;
-}
-Shape box(const Eigen::Vector3d& half) {
-  Shape s;
-  s.kind = Shape::Kind::Box, s.half_size = half;
-  computeBound(s);
-  return s;
-}
 
 /// The frame whose z axis is `axis` (unit), at `at`.
 Pose along(const Eigen::Vector3d& axis, const Eigen::Vector3d& at) {
@@ -72,39 +49,39 @@ std::vector<KnownPair> knownPairs() {
   // A capsule of radius 0.1 m lying on a box's top face, into it by δ (FCL 0.7's EPA: 0.086 m for 0.05 m, and
   // the normal flipped at 0.08 m); the box is a (a box body against a capsule obstacle).
   for (double depth : {0.02, 0.05, 0.08, 0.15}) {
-    pairs.push_back({"box under a lying capsule, depth " + std::to_string(depth), box({0.3, 0.3, 0.2}), Pose{},
-                     capsule(0.1, 0.15), along(x, {0.0, 0.0, 0.3 - depth}), -depth, -z});
-    pairs.push_back({"box under a standing capsule, depth " + std::to_string(depth), box({0.3, 0.3, 0.2}), Pose{},
-                     capsule(0.1, 0.15), along(z, {0.05, 0.0, 0.45 - depth}), -depth, -z});
+    pairs.push_back({"box under a lying capsule, depth " + std::to_string(depth), boxShape({0.3, 0.3, 0.2}), Pose{},
+                     capsuleShape(0.1, 0.15), along(x, {0.0, 0.0, 0.3 - depth}), -depth, -z});
+    pairs.push_back({"box under a standing capsule, depth " + std::to_string(depth), boxShape({0.3, 0.3, 0.2}), Pose{},
+                     capsuleShape(0.1, 0.15), along(z, {0.05, 0.0, 0.45 - depth}), -depth, -z});
   }
   // Two parallel cylinders side by side: the depth is the radii less the axes' distance.
   for (double apart : {0.1, 0.03})
-    pairs.push_back({"parallel cylinders " + std::to_string(apart) + " apart", cylinder(0.07, 0.2), Pose{},
-                     cylinder(0.065, 0.15), along(z, {apart, 0.0, 0.05}), apart - 0.135, -x});
+    pairs.push_back({"parallel cylinders " + std::to_string(apart) + " apart", cylinderShape(0.07, 0.2), Pose{},
+                     cylinderShape(0.065, 0.15), along(z, {apart, 0.0, 0.05}), apart - 0.135, -x});
   // Crossed cylinders (side against side): the axes' distance less the radii.
   for (double apart : {0.06, 0.02})
-    pairs.push_back({"crossed cylinders " + std::to_string(apart) + " apart", cylinder(0.05, 0.3), Pose{},
-                     cylinder(0.04, 0.3), along(x, {0.0, apart, 0.02}), apart - 0.09, -y});
+    pairs.push_back({"crossed cylinders " + std::to_string(apart) + " apart", cylinderShape(0.05, 0.3), Pose{},
+                     cylinderShape(0.04, 0.3), along(x, {0.0, apart, 0.02}), apart - 0.09, -y});
   // Coaxial cylinders end to end: cap into cap.
-  pairs.push_back({"coaxial cylinders end to end", cylinder(0.05, 0.1), Pose{}, cylinder(0.06, 0.08),
+  pairs.push_back({"coaxial cylinders end to end", cylinderShape(0.05, 0.1), Pose{}, cylinderShape(0.06, 0.08),
                    along(z, {0.0, 0.0, 0.16}), -0.02, -z});
   // A capsule across a cylinder's side, and a capsule's end into a cylinder's cap deeper than its radius (the core
   // inside the cylinder).
-  pairs.push_back({"capsule across a cylinder's side", capsule(0.03, 0.1), along(x, {0.0, 0.05, 0.0}),
-                   cylinder(0.05, 0.2), Pose{}, -0.03, y});
-  pairs.push_back({"capsule end into a cylinder's cap", capsule(0.03, 0.1), along(z, {0.01, 0.0, 0.28}),
-                   cylinder(0.05, 0.2), Pose{}, -0.05, z});
+  pairs.push_back({"capsule across a cylinder's side", capsuleShape(0.03, 0.1), along(x, {0.0, 0.05, 0.0}),
+                   cylinderShape(0.05, 0.2), Pose{}, -0.03, y});
+  pairs.push_back({"capsule end into a cylinder's cap", capsuleShape(0.03, 0.1), along(z, {0.01, 0.0, 0.28}),
+                   cylinderShape(0.05, 0.2), Pose{}, -0.05, z});
   // Box on box, face into face; a sphere inside a cylinder near its side; a cylinder standing in a box's top face
   // and tilted so that its rim cuts it.
-  pairs.push_back({"box on box", box({0.1, 0.1, 0.1}), Pose{}, box({0.2, 0.2, 0.05}), Pose{Eigen::Matrix3d::Identity(), {0.03, 0.0, 0.12}},
+  pairs.push_back({"box on box", boxShape({0.1, 0.1, 0.1}), Pose{}, boxShape({0.2, 0.2, 0.05}), Pose{Eigen::Matrix3d::Identity(), {0.03, 0.0, 0.12}},
                    -0.03, -z});
-  pairs.push_back({"sphere inside a cylinder by its side", sphere(0.05), Pose{Eigen::Matrix3d::Identity(), {0.08, 0.0, 0.0}},
-                   cylinder(0.1, 0.2), Pose{}, -0.07, x});
-  pairs.push_back({"cylinder standing in a box", cylinder(0.05, 0.1), along(z, {0.0, 0.0, 0.17}), box({0.3, 0.3, 0.1}),
+  pairs.push_back({"sphere inside a cylinder by its side", sphereShape(0.05), Pose{Eigen::Matrix3d::Identity(), {0.08, 0.0, 0.0}},
+                   cylinderShape(0.1, 0.2), Pose{}, -0.07, x});
+  pairs.push_back({"cylinder standing in a box", cylinderShape(0.05, 0.1), along(z, {0.0, 0.0, 0.17}), boxShape({0.3, 0.3, 0.1}),
                    Pose{}, -0.03, z});
   const double tilt = 0.3, lowest = 0.2 - 0.1 * std::cos(tilt) - 0.05 * std::sin(tilt);
-  pairs.push_back({"cylinder tilted into a box", cylinder(0.05, 0.1),
-                   along(Eigen::Vector3d(0.0, std::sin(tilt), std::cos(tilt)), {0.0, 0.0, 0.2}), box({0.3, 0.3, 0.1}),
+  pairs.push_back({"cylinder tilted into a box", cylinderShape(0.05, 0.1),
+                   along(Eigen::Vector3d(0.0, std::sin(tilt), std::cos(tilt)), {0.0, 0.0, 0.2}), boxShape({0.3, 0.3, 0.1}),
                    Pose{}, lowest - 0.1, z});
   return pairs;
 }
@@ -163,7 +140,7 @@ TEST_CASE("support distances of overlapping primitives: known depths and normals
 TEST_CASE("a capsule's core through a thin box reads the segment's depth, not its deepest point's", "[collision]") {
   // A vertical capsule (r 0.01 m, core ±0.1 m) through a plate 0.04 m thick: lifting it clear takes 0.13 m
   // (sideways 0.21 m); the smallest signed distance along the core is the plate's half thickness, 0.02 m.
-  const Shape plate = box({0.2, 0.2, 0.02}), rod = capsule(0.01, 0.1);
+  const Shape plate = boxShape({0.2, 0.2, 0.02}), rod = capsuleShape(0.01, 0.1);
   for (double tilt : {0.0, 0.2}) {
     const Pose pose_rod = along(Eigen::Vector3d(std::sin(tilt), 0.0, std::cos(tilt)), Eigen::Vector3d::Zero());
     PairGeometry g;
@@ -181,7 +158,7 @@ TEST_CASE("a capsule's core through a thin box reads the segment's depth, not it
 }
 
 TEST_CASE("support distances agree with FCL apart and with a dense search of directions overlapping", "[collision]") {
-  const std::vector<Shape> shapes = {sphere(0.05), capsule(0.04, 0.06), cylinder(0.05, 0.1), box({0.05, 0.06, 0.07})};
+  const std::vector<Shape> shapes = {sphereShape(0.05), capsuleShape(0.04, 0.06), cylinderShape(0.05, 0.1), boxShape({0.05, 0.06, 0.07})};
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   auto randomPose = [&](double spread) {
@@ -224,7 +201,7 @@ TEST_CASE("support distances agree with FCL apart and with a dense search of dir
 }
 
 TEST_CASE("support distances allocate nothing", "[collision]") {
-  const std::vector<Shape> shapes = {sphere(0.05), capsule(0.04, 0.06), cylinder(0.05, 0.1), box({0.05, 0.06, 0.07})};
+  const std::vector<Shape> shapes = {sphereShape(0.05), capsuleShape(0.04, 0.06), cylinderShape(0.05, 0.1), boxShape({0.05, 0.06, 0.07})};
   const Pose apart{Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()).toRotationMatrix(), {0.2, 0.05, 0.0}};
   const Pose inside{Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitY()).toRotationMatrix(), {0.02, 0.01, 0.03}};
   PairGeometry g;
@@ -246,7 +223,7 @@ TEST_CASE("a capsule against a hull: the cube's hull reads the cube's box, apart
   // known answers first (a capsule lying into the top face by 0.01, 0.02 and 0.035 m, the last with its core inside;
   // one through the cube's upper half; one 0.03 m above), then random poses, both argument orders.
   const Shape hull = meshShape(std::make_shared<const TriangleMesh>(loadMesh(test_helpers::cubeObj(0.05, false))), true);
-  const Shape cube = box({0.05, 0.05, 0.05});
+  const Shape cube = boxShape({0.05, 0.05, 0.05});
   const FclObject hull_fcl(hull);
   FclScratch scratch;
   struct Known {
@@ -256,11 +233,11 @@ TEST_CASE("a capsule against a hull: the cube's hull reads the cube's box, apart
   };
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
   const std::vector<Known> known = {
-      {capsule(0.02, 0.04), along(x, {0.0, 0.01, 0.06}), -0.01},
-      {capsule(0.02, 0.04), along(x, {0.0, 0.01, 0.05}), -0.02},
-      {capsule(0.02, 0.04), along(x, {0.01, 0.0, 0.035}), -0.035},
-      {capsule(0.02, 0.08), along(x, {0.0, 0.0, 0.02}), -0.05},
-      {capsule(0.02, 0.04), along(x, {0.0, 0.0, 0.1}), 0.03},
+      {capsuleShape(0.02, 0.04), along(x, {0.0, 0.01, 0.06}), -0.01},
+      {capsuleShape(0.02, 0.04), along(x, {0.0, 0.01, 0.05}), -0.02},
+      {capsuleShape(0.02, 0.04), along(x, {0.01, 0.0, 0.035}), -0.035},
+      {capsuleShape(0.02, 0.08), along(x, {0.0, 0.0, 0.02}), -0.05},
+      {capsuleShape(0.02, 0.04), along(x, {0.0, 0.0, 0.1}), 0.03},
   };
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
   const Pose pose_hull{turn, Eigen::Vector3d(0.01, -0.02, 0.03)};
@@ -277,7 +254,7 @@ TEST_CASE("a capsule against a hull: the cube's hull reads the cube's box, apart
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   int apart = 0, overlapping = 0;
-  const Shape rod = capsule(0.02, 0.06);
+  const Shape rod = capsuleShape(0.02, 0.06);
   const FclObject rod_fcl(rod);
   for (int trial = 0; trial < test::sampleCount(200, 40); ++trial) {
     const Pose pose_rod{Eigen::AngleAxisd(3.0 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized()).toRotationMatrix(),
