@@ -6,6 +6,7 @@
 #   tools/run_tests.sh                 everything (what CI runs)
 #   tools/run_tests.sh --no-sanitize   the plain build only (no fuzzing, no sanitizers)
 #   RMPKIT_FUZZ_SECONDS=N              fuzzing time in seconds, split over the three fuzzers (default 40; 0 skips it)
+#   RMPKIT_SERIAL_BUILDS=1             the sanitizer build after the plain tests, not beside (also below 8 GiB free)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -73,32 +74,46 @@ fuzz() {  # the fuzzers built in build-sanitize: half the time on the configurat
   [[ $other_rc -eq 0 && $config_rc -eq 0 ]]
 }
 
+sanitizer_build() {  # the clang build under ASan + UBSan with the fuzzers
+  configure_and_build build-sanitize -DCMAKE_CXX_COMPILER=clang++ -DRMPKIT_SANITIZE=ON -DRMPKIT_BUILD_FUZZERS=ON \
+      -DRMPKIT_WARNINGS_AS_ERRORS=OFF -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only -DNDEBUG" \
+      -DRMPKIT_FAST_BUILD_FLAGS="-O0 -fvisibility-inlines-hidden"
+}
+
 if [[ $sanitize -eq 1 ]]; then
   # The sanitizer build runs from the start at the lowest priority, beside the plain build and then the plain tests
   # (which use about two thirds of two cores: processes starting, waiting on pipes, sockets and timers): it takes
-  # only the time they leave.
-  echo "== AddressSanitizer + UndefinedBehaviorSanitizer build (clang, with the fuzzers), at the lowest priority" \
-       "beside what follows; its output in build-sanitize/build.log =="
-  mkdir -p build-sanitize
-  set -m  # the background build in a process group of its own, stopped as a whole if this script stops
-  build_priority="nice -n 19" configure_and_build build-sanitize -DCMAKE_CXX_COMPILER=clang++ -DRMPKIT_SANITIZE=ON \
-      -DRMPKIT_BUILD_FUZZERS=ON -DRMPKIT_WARNINGS_AS_ERRORS=OFF \
-      -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only -DNDEBUG" \
-      -DRMPKIT_FAST_BUILD_FLAGS="-O0 -fvisibility-inlines-hidden" > build-sanitize/build.log 2>&1 &
-  sanitizer_build=$!
-  set +m
-  trap 'kill -- "-$sanitizer_build" 2>/dev/null || true' EXIT
+  # only the time they leave. Not with less than 8 GiB available (four compilers at once need up to about 6) or with
+  # RMPKIT_SERIAL_BUILDS=1: then one after the other.
+  available_kib=$(awk '/^MemAvailable:/ {print $2}' /proc/meminfo 2>/dev/null || echo 0)
+  beside=1
+  [[ ${RMPKIT_SERIAL_BUILDS:-0} == 1 || ${available_kib:-0} -lt $((8 * 1024 * 1024)) ]] && beside=0
+  if [[ $beside -eq 1 ]]; then
+    echo "== AddressSanitizer + UndefinedBehaviorSanitizer build (clang, with the fuzzers), at the lowest priority" \
+         "beside what follows; its output in build-sanitize/build.log =="
+    mkdir -p build-sanitize
+    set -m  # the background build in a process group of its own, stopped as a whole if this script stops
+    build_priority="nice -n 19" sanitizer_build > build-sanitize/build.log 2>&1 &
+    sanitizer_pid=$!
+    set +m
+    trap 'kill -- "-$sanitizer_pid" 2>/dev/null || true' EXIT
+  fi
   echo "== plain build (GCC, -Werror) =="
   configure_and_build build -DRMPKIT_BUILD_BENCHMARKS=ON
   run_ctest build
   plain_tests=$(cd build && ctest -N | sed -n 's/^Total Tests: //p')
-  echo "== waiting for the sanitizer build =="
-  sanitizer_build_rc=0
-  wait "$sanitizer_build" || sanitizer_build_rc=$?
-  trap - EXIT
-  tail -n 3 build-sanitize/build.log
-  [[ $sanitizer_build_rc -eq 0 ]] || { tail -n 80 build-sanitize/build.log
-    echo "error: the sanitizer build failed (build-sanitize/build.log)" >&2; exit 1; }
+  if [[ $beside -eq 1 ]]; then
+    echo "== waiting for the sanitizer build =="
+    sanitizer_build_rc=0
+    wait "$sanitizer_pid" || sanitizer_build_rc=$?
+    trap - EXIT
+    tail -n 3 build-sanitize/build.log
+    [[ $sanitizer_build_rc -eq 0 ]] || { tail -n 80 build-sanitize/build.log
+      echo "error: the sanitizer build failed (build-sanitize/build.log)" >&2; exit 1; }
+  else
+    echo "== AddressSanitizer + UndefinedBehaviorSanitizer build (clang), with the fuzzers =="
+    sanitizer_build
+  fi
   check_test_count build-sanitize "$plain_tests"
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer tests =="
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
