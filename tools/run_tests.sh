@@ -26,12 +26,17 @@ root=$(pwd)
 # change that breaks them fails here.
 configure_and_build() {  # build_dir, extra cmake arguments...
   local dir=$1; shift
+  # Release at -O2 without debug information unless the caller says otherwise: -g costs about a third of the
+  # compile time of the Eigen-heavy files, and CI needs no debugger. `|| return 1`: called in `||` and in the
+  # background, where `set -e` does not stop a function.
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" -DRMPKIT_BUILD_TESTS=ON \
         -DRMPKIT_WARNINGS_AS_ERRORS=ON "$@" >/dev/null || return 1
   ${build_priority:-} cmake --build "$dir" -j "$jobs" || return 1
 }
 
-check_test_count() {  # build_dir, expected count: a test binary that cannot list its tests registers fewer
+# Catch2's test discovery runs each test binary; one that cannot start registers no tests without failing the
+# build, so the sanitizer build must register as many tests as the plain one.
+check_test_count() {  # build_dir, expected count
   local dir=$1 expected=$2 registered
   registered=$(cd "$dir" && ctest -N | sed -n 's/^Total Tests: //p')
   [[ $registered -eq $expected ]] && return 0
@@ -74,7 +79,14 @@ fuzz() {  # the fuzzers built in build-sanitize: half the time on the configurat
   [[ $other_rc -eq 0 && $config_rc -eq 0 ]]
 }
 
-sanitizer_build() {  # the clang build under ASan + UBSan with the fuzzers
+# One clang build serves both the sanitizers and libFuzzer (which needs clang); warnings are enforced by the GCC
+# build. -O1 and line tables only: the sanitizers' usual setting, with file:line in their stack traces; the tests' own
+# code, the Python bindings, the CLI and the viewer's server at -O0 with their inline functions hidden
+# (RMPKIT_FAST_BUILD_FLAGS, CMakeLists.txt: clang compiles them instrumented 2.5 to 3 times faster so; the control
+# step's code keeps -O1). Its tests draw fewer samples in the long closed loops (RMPKIT_QUICK_TESTS,
+# tests/support/test_support.hpp): this pass looks for memory and undefined-behaviour errors; the plain pass checked
+# the statistics on the full counts.
+sanitizer_build() {
   configure_and_build build-sanitize -DCMAKE_CXX_COMPILER=clang++ -DRMPKIT_SANITIZE=ON -DRMPKIT_BUILD_FUZZERS=ON \
       -DRMPKIT_WARNINGS_AS_ERRORS=OFF -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only -DNDEBUG" \
       -DRMPKIT_FAST_BUILD_FLAGS="-O0 -fvisibility-inlines-hidden"

@@ -1,5 +1,5 @@
-// Helpers shared by the collision tests: primitive shapes, the Panda's ready pose, worlds through the real loader, maps by YAML, probe
-// bodies, obstacles and cube meshes.
+// Helpers shared by the collision tests: primitive shapes, FCL's distance of a pair, the Panda's ready pose, worlds
+// through the real loader, maps by YAML, probe bodies, obstacles and cube meshes.
 #pragma once
 
 #include <filesystem>
@@ -35,8 +35,8 @@ inline Shape capsuleShape(double r, double half_length) {
 
 /// A cylinder of radius r and half-length half_length (m) along its z axis, its bound computed.
 inline Shape cylinderShape(double r, double half_length) {
-  Shape s = capsuleShape(r, half_length);
-  s.kind = Shape::Kind::Cylinder;
+  Shape s;
+  s.kind = Shape::Kind::Cylinder, s.radius = r, s.half_length = half_length;
   computeBound(s);
   return s;
 }

@@ -367,8 +367,12 @@ double relativeChange(const Eigen::MatrixBase<Now>& now, const Eigen::MatrixBase
 
 }  // namespace
 
+std::size_t LongRunResult::rssCheckedFrom() const {
+  return std::min(rss_from_sample, rss_kib.empty() ? 0 : rss_kib.size() - 1);
+}
+
 bool LongRunResult::rssFlat() const {
-  const std::size_t from = std::min(rss_from_sample, rss_kib.empty() ? 0 : rss_kib.size() - 1);
+  const std::size_t from = rssCheckedFrom();
   for (std::size_t i = from; i < rss_kib.size(); ++i)
     if (rss_kib[i].second != rss_kib[from].second) return false;
   return true;
@@ -383,9 +387,8 @@ std::string LongRunResult::failures() const {
   if (!rssFlat()) {
     std::string samples;
     for (const auto& [step, kib] : rss_kib) samples += " " + std::to_string(kib) + " (" + std::to_string(step) + ")";
-    const std::size_t from = std::min(rss_from_sample, rss_kib.empty() ? 0 : rss_kib.size() - 1);
     add("resident memory changed after the sample at step " +
-        std::to_string(rss_kib.empty() ? 0LL : rss_kib[from].first) + ": KiB (step)" + samples);
+        std::to_string(rss_kib.empty() ? 0LL : rss_kib[rssCheckedFrom()].first) + ": KiB (step)" + samples);
   }
   if (metric_drift > kDriftTolerance || force_drift > kDriftTolerance || acceleration_drift > kDriftTolerance ||
       state_drift > kDriftTolerance)

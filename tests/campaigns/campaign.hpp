@@ -108,8 +108,10 @@ struct LongRunResult {
   double metric_norm = 0.0, force_norm = 0.0;  ///< ‖M(begin)‖_F and ‖f(begin)‖ of the root
   long long position_violations = 0, velocity_violations = 0, non_finite_steps = 0, fault_steps = 0;
   double wall_time_s = 0.0;
-  /// Whether anonymous resident memory stayed the same from sample rss_from_sample on.
+  /// Whether anonymous resident memory stayed the same from sample rssCheckedFrom() on.
   bool rssFlat() const;
+  /// The first sample rssFlat() compares: rss_from_sample, or the last one if there are fewer.
+  std::size_t rssCheckedFrom() const;
   /// Whether anything was counted that must not be, or the drift exceeds kDriftTolerance.
   bool failed() const;
   /// The reasons it failed, one per line.
