@@ -704,3 +704,130 @@ TEST_CASE("with the curvature terms off the maps skip J̇ẏ and the acceleratio
     CHECK(skipping_data.JdotYd(map)[0] == (curvature ? computing_data.JdotYd(map)[0] : 0.0));
   }
 }
+
+namespace {
+/// x = A y with A of `rows` rows whose first `used` are random (seeded) and the rest zero, J̇ẏ random on the used
+/// rows; it declares TaskMapOutput::rows_in_use = `declared` (−1: not at all), and may put NaN into a row past it.
+class PartlyUsedRowsMap : public TaskMap {
+ public:
+  PartlyUsedRowsMap(int rows, int cols, int used, Eigen::Index declared, bool poison_unused = false)
+      : A_(Eigen::MatrixXd::Zero(rows, cols)), Jdot_yd_(Eigen::VectorXd::Zero(rows)), declared_(declared),
+        poison_unused_(poison_unused) {
+    std::mt19937 rng(static_cast<unsigned>(rows * 131 + cols * 7 + used));
+    std::normal_distribution<double> normal;
+    for (int i = 0; i < used; ++i) {
+      Jdot_yd_[i] = normal(rng);
+      for (int j = 0; j < cols; ++j) A_(i, j) = normal(rng);
+    }
+  }
+  int dim() const override { return static_cast<int>(A_.rows()); }
+  std::string checkParent(const ParentSpace&) const override { return {}; }
+  bool evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspace*) const override {
+    out.x.noalias() = A_ * in.y;
+    out.xd.noalias() = A_ * in.yd;
+    out.J = A_;
+    if (in.curvature) out.Jdot_yd = Jdot_yd_;
+    if (poison_unused_ && declared_ < A_.rows()) {
+      out.J(A_.rows() - 1, 0) = std::numeric_limits<double>::quiet_NaN();
+      out.Jdot_yd[A_.rows() - 1] = std::numeric_limits<double>::infinity();
+    }
+    out.rows_in_use = declared_;
+    return true;
+  }
+
+ private:
+  Eigen::MatrixXd A_;
+  Eigen::VectorXd Jdot_yd_;
+  Eigen::Index declared_;
+  bool poison_unused_;
+};
+
+/// A per-row leaf with a diagonal metric: f_i = sin(x_i + i) − ẋ_i / 2, m_i = 1 + (i mod 5) / 4, non-zero on every
+/// row (also the rows a map does not use).
+class PerRowLeaf : public LeafPolicy, public DiagonalMetricLeaf {
+ public:
+  int dim() const override { return kAnyDimension; }
+  bool evaluate(const LeafInput& in, LeafOutput& out, Workspace* workspace) const override {
+    Eigen::VectorXd m(in.x.size());
+    evaluateDiagonal(in, out.f, m, workspace);
+    out.M.diagonal() = m;
+    return true;
+  }
+  bool evaluateDiagonal(const LeafInput& in, Eigen::Ref<Eigen::VectorXd> f, Eigen::Ref<Eigen::VectorXd> m,
+                        Workspace*) const override {
+    for (Eigen::Index i = 0; i < in.x.size(); ++i) {
+      f[i] = std::sin(in.x[i] + static_cast<double>(i)) - 0.5 * in.xd[i];
+      m[i] = 1.0 + static_cast<double>(i % 5) / 4.0;
+    }
+    return true;
+  }
+};
+
+/// q̈, the root's f and M of a root of dimension n with a WavyLeaf and the map below it with a PerRowLeaf (or, dense,
+/// a WavyLeaf of the map's dimension: a full metric).
+struct PartlyUsedResult {
+  Eigen::VectorXd qdd, f, M;
+  NodeStatus status;
+  std::vector<NodeId> faults;
+};
+PartlyUsedResult stepPartlyUsed(std::shared_ptr<const TaskMap> map, int n, bool curvature, bool dense) {
+  TreeOptions options;
+  options.curvature_terms = curvature;
+  RmpTree tree(n, options);
+  tree.addLeaf(tree.root(), "keep", std::make_shared<WavyLeaf>(n, 25));
+  const NodeId node = tree.addTaskMap(tree.root(), "rows", std::move(map));
+  const int rows = tree.node(node).dim;
+  if (dense)
+    tree.addLeaf(node, "push", std::make_shared<WavyLeaf>(rows, 26));
+  else
+    tree.addLeaf(node, "push", std::make_shared<PerRowLeaf>());
+  TreeData data = tree.createData();
+  const Eigen::VectorXd y = Eigen::VectorXd::LinSpaced(n, -0.4, 0.6), yd = Eigen::VectorXd::LinSpaced(n, 0.3, -0.2);
+  PartlyUsedResult result;
+  result.qdd = tree.step(data, y, yd, 0.0);
+  result.f = data.f(tree.root());
+  result.M = Eigen::Map<const Eigen::VectorXd>(data.M(tree.root()).data(), n * n);
+  result.status = data.status(node);
+  result.faults = data.faultsThisStep();
+  return result;
+}
+}  // namespace
+
+TEST_CASE("a map that declares the rows it uses gives the result of every row bit for bit", "[tree]") {
+  for (int n : {1, 3, 7, 9})
+    for (int rows : {1, 20, 40, 195, 320, 700})
+      for (int used : {0, 1, 15, 16, 17, 33, rows / 2, rows - 1, rows}) {
+        if (used < 0 || used > rows) continue;
+        for (bool curvature : {false, true})
+          for (bool dense : {false, true}) {
+            if (dense && rows > 40) continue;  // a dense metric costs rows³ per step (and reads every row anyway)
+            INFO("root " << n << ", rows " << rows << ", used " << used << ", curvature " << curvature
+                         << ", dense metric " << dense);
+            const auto every =
+                stepPartlyUsed(std::make_shared<PartlyUsedRowsMap>(rows, n, used, -1), n, curvature, dense);
+            const auto declared =
+                stepPartlyUsed(std::make_shared<PartlyUsedRowsMap>(rows, n, used, used), n, curvature, dense);
+            REQUIRE(every.status == NodeStatus::Active);
+            REQUIRE(declared.status == NodeStatus::Active);
+            CHECK(declared.qdd == every.qdd);  // == on doubles: bit for bit (no NaN here)
+            CHECK(declared.f == every.f);
+            CHECK(declared.M == every.M);
+          }
+      }
+}
+
+TEST_CASE("rows past a map's declared rows in use are not read, and more rows than it has is a fault", "[tree][faults]") {
+  for (bool curvature : {false, true}) {
+    INFO("curvature " << curvature);
+    const auto clean = stepPartlyUsed(std::make_shared<PartlyUsedRowsMap>(40, 7, 12, 12), 7, curvature, false);
+    const auto poisoned = stepPartlyUsed(std::make_shared<PartlyUsedRowsMap>(40, 7, 12, 12, true), 7, curvature, false);
+    CHECK(poisoned.status == NodeStatus::Active);
+    CHECK(poisoned.qdd == clean.qdd);
+    const auto undeclared = stepPartlyUsed(std::make_shared<PartlyUsedRowsMap>(40, 7, 12, -1, true), 7, curvature, false);
+    CHECK(undeclared.status == NodeStatus::NonFinite);
+    const auto too_many = stepPartlyUsed(std::make_shared<PartlyUsedRowsMap>(40, 7, 12, 41), 7, curvature, false);
+    CHECK(too_many.status == NodeStatus::Failed);
+    CHECK(too_many.faults.size() == 1);
+    CHECK(too_many.qdd.allFinite());
+  }
+}

@@ -194,6 +194,15 @@ void writeRow(const Scene& scene, const Kinematics& kin, int p, Eigen::Index row
   out.Jdot_yd[row] = jdot_yd;
 }
 
+/// J = 0 in one pass over its storage where its columns are contiguous (Eigen's setZero() on a Ref with an outer
+/// stride goes entry by entry: 3.6 % of the 7-DoF step with 320 rows).
+void fillZero(Eigen::Ref<Eigen::MatrixXd>& J) {
+  if (J.outerStride() == J.rows())
+    std::fill_n(J.data(), J.size(), 0.0);
+  else
+    J.setZero();
+}
+
 }  // namespace
 
 std::unique_ptr<Workspace> CollisionMap::createWorkspace(const ParentSpace&) const {
@@ -224,13 +233,15 @@ bool CollisionMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Workspac
     ws.candidates.resize(static_cast<std::size_t>(rows_));
   }
   std::sort(ws.candidates.begin(), ws.candidates.end());  // rows in pair order: deterministic
-  // Rows beyond the candidates read the radius with J = 0: they pull back nothing.
-  out.J.setZero();
+  // Rows beyond the candidates read the radius with J = 0: they pull back nothing, and the tree reads only the
+  // candidates' rows of J and J̇ẏ.
+  fillZero(out.J);
   out.x.setConstant(settings_.influence_radius);
   out.xd.setZero();
   if (in.curvature) out.Jdot_yd.setZero();
   for (std::size_t row = 0; row < ws.candidates.size(); ++row)
     writeRow(scene, kin, ws.candidates[row], static_cast<Eigen::Index>(row), in.curvature, ws, out);
+  out.rows_in_use = static_cast<Eigen::Index>(ws.candidates.size());
   return true;
 }
 

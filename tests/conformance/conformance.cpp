@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <random>
 
 #include <yaml-cpp/yaml.h>
@@ -109,6 +110,9 @@ void checkMap(const TaskMap& map, const Parent& parent) {
   for (int trial = 0; trial < 30; ++trial) {
     const State state = randomState(parent, rng);
     TaskMapInput in{state.y, state.yd, state.kinematics.get()};
+    // NaN in every output buffer first: what the map does not write is caught by the finiteness check below.
+    for (Eigen::VectorXd* buffer : {&x, &xd, &jdot}) buffer->setConstant(std::numeric_limits<double>::quiet_NaN());
+    J.setConstant(std::numeric_limits<double>::quiet_NaN());
     TaskMapOutput out{x, xd, J, jdot};
     test::startCountingAllocations();
     const bool ok = map.evaluate(in, out, workspace.get());
@@ -116,6 +120,14 @@ void checkMap(const TaskMap& map, const Parent& parent) {
     CHECK(allocations == 0);
     REQUIRE(ok);
     CHECK((x.allFinite() && xd.allFinite() && J.allFinite() && jdot.allFinite()));
+    // Rows past those it declares in use are zero (the tree does not read them).
+    CHECK(out.rows_in_use >= -1);
+    CHECK(out.rows_in_use <= m);
+    if (out.rows_in_use >= 0 && out.rows_in_use <= m) {
+      const Eigen::Index unused = m - out.rows_in_use;
+      CHECK(J.bottomRows(unused).isZero(0.0));
+      CHECK(jdot.bottomRows(unused).isZero(0.0));
+    }
     TaskMapOutput again{x2, xd2, J2, jdot2};
     map.evaluate(in, again, workspace.get());
     CHECK((x2 == x && xd2 == xd && J2 == J && jdot2 == jdot));

@@ -149,6 +149,7 @@ TreeData RmpTree::createData() const {
   data.MJ_tmp_.resize(n);
   data.status_.assign(n, NodeStatus::Active);
   data.diagonal_.assign(n, 1);  // every M starts as zero
+  data.rows_in_use_.assign(n, 0);
   data.fault_count_.assign(n, 0);
   data.faults_.reserve(n);
   data.workspace_.resize(n);
@@ -165,6 +166,7 @@ TreeData RmpTree::createData() const {
     if (node.kind == TreeNode::Kind::TaskMap) {
       const int parent_dim = nodes_[node.parent].dim;
       data.J_[i] = Eigen::MatrixXd::Zero(node.dim, parent_dim);
+      data.rows_in_use_[i] = node.dim;
       data.Jdot_yd_[i] = Eigen::VectorXd::Zero(node.dim);
       data.f_tmp_[i] = Eigen::VectorXd::Zero(node.dim);
       data.MJ_tmp_[i] = Eigen::MatrixXd::Zero(node.dim, parent_dim);
@@ -219,6 +221,14 @@ bool finite(const Buffer& buffer) {
   return (s0 + s1) + (s2 + s3) == 0.0;
 }
 
+/// finite() of the first `rows` rows of a column-major matrix, column by column.
+bool finiteTopRows(const Eigen::MatrixXd& J, Eigen::Index rows) {
+  if (rows == J.rows()) return finite(J);
+  for (Eigen::Index c = 0; c < J.cols(); ++c)
+    if (!finite(J.col(c).head(rows))) return false;
+  return true;
+}
+
 /// A plugin's evaluate() at the plugin boundary: Active, Failed (it returned false) or Threw (whatever it threw).
 template <typename Evaluate>
 NodeStatus guarded(Evaluate&& evaluate) noexcept {
@@ -260,10 +270,14 @@ void RmpTree::pushforward(TreeData& data, const Eigen::Ref<const Eigen::VectorXd
     TaskMapInput in{data.x_[node.parent], data.xd_[node.parent], kinematics, t, curvature};
     TaskMapOutput out{data.x_[i], data.xd_[i], data.J_[i], data.Jdot_yd_[i]};
     data.status_[i] = guarded([&] { return node.map->evaluate(in, out, data.workspace_[i].get()); });
+    // A map that names more rows in use than it has has broken its contract: left out as if it had failed.
+    const Eigen::Index rows = out.rows_in_use < 0 ? node.dim : out.rows_in_use;
+    if (data.status_[i] == NodeStatus::Active && rows > node.dim) data.status_[i] = NodeStatus::Failed;
+    data.rows_in_use_[i] = std::min<Eigen::Index>(rows, node.dim);
     // J̇ẏ is read (and checked) only with the curvature terms on; off, a map may leave it unwritten (zero).
     if (data.status_[i] == NodeStatus::Active &&
-        !(finite(data.x_[i]) && finite(data.xd_[i]) && finite(data.J_[i]) &&
-          (!curvature || finite(data.Jdot_yd_[i]))))
+        !(finite(data.x_[i]) && finite(data.xd_[i]) && finiteTopRows(data.J_[i], rows) &&
+          (!curvature || finite(data.Jdot_yd_[i].head(rows)))))
       data.status_[i] = NodeStatus::NonFinite;
     if (data.status_[i] != NodeStatus::Active) data.recordFault(static_cast<NodeId>(i));
   }
@@ -326,6 +340,7 @@ struct PullTerms {
   Eigen::MatrixXd& MJ;       // scratch: M J
   Eigen::VectorXd& f_parent;
   Eigen::MatrixXd& M_parent;
+  Eigen::Index rows_in_use;  // rows of J (and J̇ẏ) that may be non-zero: the first ones
 };
 
 /// A 1-D map (J one row j, metric m) into a parent of dimension N: f_p += α jᵀ(f − m J̇ẏ), M_p += α jᵀ(m j), entry
@@ -364,31 +379,49 @@ void pullRow(const PullTerms& t, bool curvature, double alpha) {
   }
 }
 
+/// How many leading rows of a map's J the diagonal pullback reads when rows `used`, ... of its `rows` are zero:
+/// `used` rounded up to a multiple of 16, at least 32 (at most `rows`), where the product's depth `rows` is one of
+/// Eigen's depth blocks (else every row). Eigen's products over these rows then sum the same non-zero terms in the same
+/// order as over every row, so the result is the full product's bit for bit (tests/test_tree.cpp checks it on random
+/// rows): rows that are not used cost nothing, and no result changes.
+Eigen::Index pulledRows(Eigen::Index used, Eigen::Index rows, Eigen::Index cols) {
+  if (used >= rows) return rows;
+  Eigen::Index depth_block = rows, m = cols, n = cols;
+  Eigen::internal::computeProductBlockingSizes<double, double, 1>(depth_block, m, n, Eigen::Index(1));
+  if (depth_block < rows) return rows;
+  return std::min(rows, std::max<Eigen::Index>(32, (used + 15) / 16 * 16));
+}
+
+/// The dynamic pullback of a map whose metric is diagonal (per-row policies, e.g. collision avoidance), over its
+/// first r rows (pulledRows()): M J and M J̇ẏ are then exactly what the dense products give (each entry one product
+/// plus exact zeros) for a fraction of the work, and Jᵀ(M J) is the same dynamic product as over every row.
+void pullDiagonal(const PullTerms& t, Eigen::Index r, bool curvature, double alpha) {
+  auto f_child = t.f_child.head(r);
+  f_child = t.f.head(r);
+  if (curvature) f_child -= t.M.diagonal().head(r).cwiseProduct(t.Jdot_yd.head(r));
+  const auto J = t.J.topRows(r);
+  t.f_parent.noalias() += alpha * (J.transpose() * f_child);
+  auto MJ = t.MJ.topRows(r);
+  MJ.noalias() = t.M.diagonal().head(r).asDiagonal() * J;
+  t.M_parent.noalias() += alpha * (J.transpose() * MJ);
+}
+
 /// Any size with dynamic products (Eigen's order of the sums: the results of the dense products, bit for bit); a
-/// diagonal metric (e.g. per-row collision avoidance) is applied as one: M J and M J̇ẏ are then exactly what the
-/// dense products give (each entry one product plus exact zeros) for a fraction of the work, and Jᵀ(M J) is the
-/// same dynamic product as before.
+/// diagonal metric by pullDiagonal().
 void pullDynamic(const PullTerms& t, bool diagonal, bool curvature, double alpha) {
+  if (diagonal) return pullDiagonal(t, pulledRows(t.rows_in_use, t.J.rows(), t.J.cols()), curvature, alpha);
   t.f_child = t.f;
-  if (curvature) {
-    if (diagonal)
-      t.f_child -= t.M.diagonal().cwiseProduct(t.Jdot_yd);
-    else
-      t.f_child.noalias() -= t.M * t.Jdot_yd;
-  }
+  if (curvature) t.f_child.noalias() -= t.M * t.Jdot_yd;
   t.f_parent.noalias() += alpha * (t.J.transpose() * t.f_child);
-  if (diagonal)
-    t.MJ.noalias() = t.M.diagonal().asDiagonal() * t.J;
-  else
-    t.MJ.noalias() = t.M * t.J;
+  t.MJ.noalias() = t.M * t.J;
   t.M_parent.noalias() += alpha * (t.J.transpose() * t.MJ);
 }
 }  // namespace
 
 void RmpTree::pullMap(TreeData& data, NodeId i, double alpha) const {
   const NodeId p = nodes_[i].parent;
-  const PullTerms terms{data.J_[i],       data.M_[i],       data.f_[i], data.Jdot_yd_[i],
-                        data.f_tmp_[i],   data.MJ_tmp_[i],  data.f_[p], data.M_[p]};
+  const PullTerms terms{data.J_[i],     data.M_[i],      data.f_[i], data.Jdot_yd_[i], data.f_tmp_[i],
+                        data.MJ_tmp_[i], data.f_[p],      data.M_[p], data.rows_in_use_[i]};
   switch (pull_[i]) {
     case PullKernel::Row: pullRow(terms, options_.curvature_terms, alpha); break;
     case PullKernel::Dynamic: pullDynamic(terms, data.diagonal_[i] != 0, options_.curvature_terms, alpha); break;

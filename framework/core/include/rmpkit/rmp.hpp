@@ -67,6 +67,10 @@ struct TaskMapOutput {
   Eigen::Ref<Eigen::VectorXd> xd;       ///< ẋ = J ẏ
   Eigen::Ref<Eigen::MatrixXd> J;        ///< ∂ψ/∂y, child dim x parent velocity dim
   Eigen::Ref<Eigen::VectorXd> Jdot_yd;  ///< curvature term J̇ ẏ (may be skipped when TaskMapInput::curvature is false)
+  /// Rows of J and J̇ẏ in use: a map that sets r (0 ≤ r ≤ dim) promises that rows r, r + 1, ... of J and J̇ẏ are
+  /// zero; the tree then checks and pulls back only the first r (rows that add nothing, e.g. collision pairs out of
+  /// range). x and ẋ are read whole. −1 (the default): every row.
+  Eigen::Index rows_in_use = -1;
 };
 
 /// A task map ψ: Y -> X on an edge of the tree. Configured once, then const; evaluate() must not allocate or throw.

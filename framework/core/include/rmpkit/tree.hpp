@@ -146,6 +146,7 @@ class TreeData {
   std::vector<Eigen::MatrixXd> J_, M_, MJ_tmp_;
   std::vector<NodeStatus> status_;
   std::vector<std::uint8_t> diagonal_;  // per inner node: its M of this pullback has only diagonal entries
+  std::vector<Eigen::Index> rows_in_use_;  // per task map: the rows of J its last evaluate() used (the rest zero)
   std::vector<std::uint64_t> fault_count_;
   std::vector<NodeId> faults_;  // capacity reserved for every node
   std::vector<std::unique_ptr<Workspace>> workspace_;
