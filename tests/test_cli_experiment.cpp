@@ -88,6 +88,49 @@ TEST_CASE("rmpkit run writes its outputs and reports, and a failed run exits 1 a
                          "'18446744073709551616'\n");
 }
 
+TEST_CASE("an option given twice, an empty value, a package path that is no folder are argument errors", "[cli]") {
+  const std::string point = rmpkit::test::sourcePath("configs/examples/point_2d.yaml");
+  struct Case {
+    std::string arguments, message;
+  };
+  const std::string once = " is given twice; give it once (only --set, --package-path and --plugin-dir may be repeated)\n";
+  const std::vector<Case> cases = {
+      {"run " + point + " --seed 1 --seed 2", "rmpkit run: error: --seed" + once},
+      {"run " + point + " --out a --out=b", "rmpkit run: error: --out" + once},
+      {"study x.yaml --jobs 1 --jobs 2", "rmpkit study: error: --jobs" + once},
+      {"live " + point + " --rate 100 --rate 200", "rmpkit live: error: --rate" + once},
+      {"run " + point + " --out ''", "rmpkit run: error: --out: got an empty value\n"},
+      {"check " + point + " --package-path /nonexistent/folder",
+       "rmpkit check: error: --package-path: expected a folder; got '/nonexistent/folder', which does not exist\n"},
+      {"robot x.urdf --package-path " + point,
+       "rmpkit robot: error: --package-path: expected a folder; got '" + point + "', which is a file\n"},
+      {"plugins --json --markdown md", "rmpkit plugins: error: --json and --markdown exclude each other; give one\n"},
+  };
+  for (const auto& c : cases) {
+    INFO("rmpkit " << c.arguments);
+    const Run run = runCli(c.arguments);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::StartsWith(c.message));
+  }
+  // Repeating what may add up still works.
+  CHECK(runCli("check " + point + " --set seed=1 --set seed=2").exit_code == 0);
+}
+
+TEST_CASE("a run into a folder of an earlier run leaves none of the earlier run's files", "[cli][run]") {
+  const auto out = std::filesystem::temp_directory_path() / ("rmpkit_cli_rerun_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(out);
+  REQUIRE(runCli("run " + kExample + " --out " + out.string() + " --set simulation.duration=0.01 --quiet").exit_code == 0);
+  REQUIRE(std::filesystem::exists(out / "log.csv"));
+  REQUIRE(std::filesystem::exists(out / "scene.json"));
+  const std::string point = rmpkit::test::sourcePath("configs/examples/point_2d.yaml");
+  REQUIRE(runCli("run " + point + " --out " + out.string() + " --set outputs.log=false --set simulation.duration=0.01 "
+                 "--quiet").exit_code == 0);
+  CHECK(std::filesystem::exists(out / "summary.json"));
+  CHECK_FALSE(std::filesystem::exists(out / "log.csv"));  // the Panda's log would be read as this run's
+  CHECK_FALSE(std::filesystem::exists(out / "scene.json"));
+  std::filesystem::remove_all(out);
+}
+
 TEST_CASE("an output directory that cannot be one is an argument error naming the option", "[cli][run]") {
   const std::string file = rmpkit::test::scratchPath("rmpkit_out_is_a_file.txt");
   std::ofstream(file) << "not a directory\n";

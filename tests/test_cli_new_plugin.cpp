@@ -80,7 +80,8 @@ TEST_CASE("rmpkit new-plugin refuses bad names with exit code 2", "[cli][new-plu
       {"box --kind policy", "rmpkit new-plugin: error: unknown plugin kind 'policy'; expected leaf, map, adapter or input\n"},
       {"box --kind Map", "rmpkit new-plugin: error: unknown plugin kind 'Map'; expected leaf, map, adapter or input\n"},
       {"box --kind rmp", "rmpkit new-plugin: error: unknown plugin kind 'rmp'; expected leaf, map, adapter or input\n"},
-      {"box --kind map --kind leaf", "rmpkit new-plugin: error: --kind is given twice\n"},
+      {"box --kind map --kind leaf", "rmpkit new-plugin: error: --kind is given twice; give it once (only --set, "
+                                     "--package-path and --plugin-dir may be repeated)\n"},
       {"Box --kind map", "rmpkit new-plugin: error: the plugin name 'Box' does not start with a lower-case letter" + rule},
   };
   for (const auto& c : cases) {

@@ -183,3 +183,21 @@ TEST_CASE("rmpkit step refuses bad arguments by message with exit code 2", "[cli
   CHECK(bad_config.exit_code == 2);
   CHECK_THAT(bad_config.err, Catch::Contains("unknown plugin id 'rmp/spring_dampr'"));
 }
+
+TEST_CASE("rmpkit step and describe take a vector-space configuration (no robot)", "[cli][step]") {
+  const std::string point = test::sourcePath("configs/examples/point_2d.yaml");
+  LibraryStep library(point);
+  REQUIRE(library.config.robot == nullptr);
+  const Eigen::VectorXd q = (Eigen::VectorXd(2) << 1.0, -0.5).finished(), v = (Eigen::VectorXd(2) << 0.2, 0.1).finished();
+  const Eigen::VectorXd expected = library.step(q, v, 0.0);
+  const CliRun run = runCli("step " + point + " --q 1,-0.5 --qd 0.2,0.1 --json");
+  REQUIRE(run.exit_code == 0);
+  CHECK(jsonList(run.out, "qdd") == expected);
+  const CliRun wrong = runCli("step " + point + " --qd 1,0,3");
+  CHECK(wrong.exit_code == 2);
+  CHECK(wrong.err == "rmpkit step: error: --qd has 3 values, expected the space's dim = 2\n");
+  const CliRun describe = runCli("describe " + point);
+  REQUIRE(describe.exit_code == 0);
+  CHECK_THAT(describe.out, Catch::Contains("no robot: a vector space of dimension 2\n") &&
+                               Catch::Contains("/tree/target  rmp/position_target  leaf policy, dim 2"));
+}

@@ -355,3 +355,20 @@ TEST_CASE("an unknown adapter or input source id is matched against that kind on
   const std::string cross = configErrors(nodeOfType("rmp/damping", "input: {type: adapter/ds_belef}\n"));
   CHECK_THAT(cross, !Catch::Contains("did you mean"));  // an adapter is never offered for an input source
 }
+
+TEST_CASE("a library in a plugin folder that is not named rmpkit_*.so is named in an unknown id's notes", "[plugins]") {
+  unsetenv("RMPKIT_PLUGIN_PATH");
+  const std::filesystem::path folder = test::scratchPath("rmpkit_unnamed_plugins");
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  std::filesystem::copy_file(testPlugin("test_kinds"), folder / "libtest_kinds.so");
+  std::ofstream(folder / "notes.txt") << "not a library\n";
+  PluginRegistry registry;
+  registry.loadDirectory(folder.string());
+  CHECK(registry.find("test/nan_after") == nullptr);  // not loaded: the name is the convention
+  const auto notes = registry.unknownIdNotes("test/nan_after");
+  CHECK(notes.back() == "not loaded: " + (folder / "libtest_kinds.so").string() + " (a folder's plugin libraries are "
+                        "the files named rmpkit_*.so; rename it, or name the file itself on the 'plugins:' list)");
+  CHECK(notes.size() == 3);  // the two ways, where it looked, the library not loaded (the text file is no library)
+  std::filesystem::remove_all(folder);
+}

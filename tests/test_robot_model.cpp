@@ -194,10 +194,10 @@ TEST_CASE("a zero joint axis is refused", "[robot][errors]") {
 }
 
 TEST_CASE("urdfdom's own complaint is captured into the message, not printed", "[robot][errors]") {
-  // Passes our checks but not urdfdom's: an origin with two numbers.
+  // Passes our checks but not urdfdom's: a joint's damping that is no number.
   const std::string xml = robotWith(std::string(kTwoLinks) + R"(  <joint name="j" type="revolute">
     <parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
-    <limit lower="-1" upper="1" effort="lots" velocity="1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/><dynamics damping="lots"/>
   </joint>
 )");
   std::string message;

@@ -83,7 +83,7 @@ TEST_CASE("a study file's problems are all reported, in file order, with their p
     for (const auto& d : error.diagnostics()) all += d.format() + "\n";
     const std::string f = file;
     CHECK(all == f + ":2:10: error: /study: key 'seeds' must be a whole number from 1 to 100000 (seeds 1..N) or a list "
-                 "of seeds; got 'many'\n" +
+                 "of seeds, in decimal; got 'many'\n" +
                  f + ":3:3: error: /study: unknown key 'varients'\n  note: did you mean 'variants'?\n"
                  "  note: accepted keys: seeds, variants, sweep\n" +
                  f + ":5:49: error: /study/variants/0: the configuration '" + test::sourcePath("tests/studies/missing.yaml") +
@@ -93,6 +93,32 @@ TEST_CASE("a study file's problems are all reported, in file order, with their p
                  f + ":7:91: error: /study/variants/2: unknown key 'colour'\n  note: accepted keys: method, robot, config, set\n");
   }
   CHECK_THROWS_WITH(loadStudy("/nonexistent/study.yaml"), Catch::Contains("cannot read the study: the file does not exist"));
+}
+
+TEST_CASE("a study's names that cannot name run folders, repeated or non-decimal seeds and a folder as config are "
+          "errors at their place", "[study]") {
+  const std::string file = test::sourcePath("tests/studies/bad_names_study.yaml");
+  try {
+    loadStudy(file);
+    FAIL("expected an error");
+  } catch (const ConfigError& error) {
+    std::string all;
+    for (const auto& d : error.diagnostics()) all += d.format() + "\n";
+    const std::string f = file;
+    const std::string names = "; expected letters, digits and . _ + - (it names run folders and CSV cells)\n";
+    CHECK(all == f + ":2:14: error: /study: seeds entry 1 is not a whole number from 0 to 18446744073709551615 in "
+                     "decimal; got '010'\n" +
+                 f + ":2:22: error: /study: seeds entry 3 repeats seed 3; each seed is run once (a repeated one would be "
+                     "pooled twice)\n" +
+                 f + ":4:16: error: /study/variants/0: key 'method' holds '/' in '../escaped'" + names +
+                 f + ":5:29: error: /study/variants/1: key 'robot' holds ',' in 'a,b'" + names +
+                 f + ":6:16: error: /study/variants/2: key 'method' starts with '.' in '.hidden'; expected a letter, "
+                     "digit, _ or + first (it names run folders)\n" +
+                 f + ":6:52: error: /study/variants/2: the configuration '" +
+                 test::sourcePath("tests/studies/../../configs/inspection") + "' is a folder, not a file\n");
+  }
+  CHECK_THROWS_WITH(loadStudy(test::sourcePath("tests/studies")),
+                    Catch::Contains("cannot read the study: it is a folder, not a file"));
 }
 
 TEST_CASE("a study's variants that cannot be studied are found before any run, each at its line in the study file",

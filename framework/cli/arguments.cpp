@@ -66,6 +66,15 @@ unsigned long long parseWholeNumber(const std::string& option, const std::string
   return value;
 }
 
+std::string existingFolder(const std::string& option, const std::string& text) {
+  std::error_code error;
+  const auto status = std::filesystem::status(text, error);
+  if (text.empty()) throw UsageError(option + ": expected a folder; got an empty text");
+  if (std::filesystem::is_directory(status)) return text;
+  throw UsageError(option + ": expected a folder; got " + quotedExcerpt(text) +
+                   (std::filesystem::exists(status) ? ", which is a file" : ", which does not exist"));
+}
+
 double parseRealNumber(const std::string& option, const std::string& text, double low, double high,
                        const std::string& usage) {
   double value = 0.0;

@@ -86,6 +86,10 @@ double parseRealNumber(const std::string& option, const std::string& text, doubl
 /// why when it cannot be one (a file in its place or above it, no permission): an argument problem, exit 2.
 void prepareOutputDirectory(const std::string& option, const std::string& dir);
 
+/// A folder given to --package-path (or another option naming one): returned as given if it is an existing folder,
+/// else UsageError naming the option and what the text is instead (empty, missing, a file).
+std::string existingFolder(const std::string& option, const std::string& text);
+
 /// The largest seed: a seed is any 64-bit unsigned number.
 constexpr unsigned long long kMaxSeed = ~0ULL;
 

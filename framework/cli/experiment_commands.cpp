@@ -39,7 +39,7 @@ ConfigArguments parseArguments(const std::vector<std::string>& args, const std::
     } else if (arg.rfind("--set=", 0) == 0) {
       parsed.load.overrides.push_back(arg.substr(6));
     } else if (arg == "--package-path") {
-      parsed.load.package_paths.push_back(value());
+      parsed.load.package_paths.push_back(existingFolder(arg, value()));
     } else if (arg == "--seed" && allow_run_flags) {
       parsed.load.seed = parseWholeNumber("--seed", value(), 0, kMaxSeed);
     } else if (arg == "--out" && allow_out) {
@@ -125,10 +125,12 @@ int runDescribeCommand(const std::vector<std::string>& args) {
   std::optional<Configuration> loaded = loadOrReport(parsed);
   if (!loaded) return kExitBadInput;
   Configuration& experiment = *loaded;
-  const RobotModel& robot = *experiment.robot;
   std::cout << "experiment " << experiment.config_file << " (seed " << experiment.seed << ")\n";
-  std::cout << "robot '" << robot.name() << "' from " << robot.sourceFile() << ": nq " << robot.nq() << ", nv "
-            << robot.nv() << "\n";
+  if (const RobotModel* robot = experiment.robot.get())
+    std::cout << "robot '" << robot->name() << "' from " << robot->sourceFile() << ": nq " << robot->nq() << ", nv "
+              << robot->nv() << "\n";
+  else
+    std::cout << "no robot: a vector space of dimension " << experiment.tree->nodes()[0].dim << "\n";
   std::cout << "tree (" << experiment.tree->nodes().size() << " nodes):\n";
   for (const auto& node : experiment.tree->nodes()) {
     int depth = 0;
@@ -325,10 +327,15 @@ int runStepCommand(const std::vector<std::string>& args) {
   std::optional<Configuration> loaded = loadOrReport(parsed);
   if (!loaded) return kExitBadInput;
   const Configuration& c = *loaded;
-  const RobotModel& robot = *c.robot;
-  const Eigen::VectorXd q = step.q ? stateArgument("--q", *step.q, robot.nq(), "nq", robot.configurationNames()) : c.q0;
-  const Eigen::VectorXd v = step.qd ? stateArgument("--qd", *step.qd, robot.nv(), "nv", robot.velocityNames()) : c.qd0;
-  if (step.q) checkQuaternions(robot, q);
+  // A vector-space root (space: in the file) has no robot: its coordinates are y, its velocities ẏ.
+  const RobotModel* robot = c.robot.get();
+  const Eigen::VectorXd q = step.q ? stateArgument("--q", *step.q, c.q0.size(), robot ? "nq" : "the space's dim",
+                                                   robot ? robot->configurationNames() : std::vector<std::string>{})
+                                   : c.q0;
+  const Eigen::VectorXd v = step.qd ? stateArgument("--qd", *step.qd, c.qd0.size(), robot ? "nv" : "the space's dim",
+                                                    robot ? robot->velocityNames() : std::vector<std::string>{})
+                                    : c.qd0;
+  if (step.q && robot) checkQuaternions(*robot, q);
   Controller controller(c);
   std::string u_source = controller.inputSource() ? c.input_id : controller.inputDim() > 0 ? "zero" : "none";
   if (step.u) {
@@ -398,6 +405,7 @@ int runPluginsCommand(const std::vector<std::string>& args) {
       return kExitOk;
     } else throw UsageError("unknown argument '" + args[i] + "'\n" + usage);
   }
+  if (json && !markdown_dir.empty()) throw UsageError("--json and --markdown exclude each other; give one\n" + usage);
   registry.loadDefaults();
   std::vector<std::string> problems = registry.loadProblems();
   for (const auto& directory : extra) {

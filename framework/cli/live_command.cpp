@@ -85,7 +85,7 @@ double numberArgument(const std::string& option, const std::string& text, double
 bool valueOption(LiveArguments& parsed, const std::string& arg, const std::string& value) {
   live::LiveOptions& o = parsed.options;
   if (arg == "--set") parsed.overrides.push_back(value);
-  else if (arg == "--package-path") parsed.package_paths.push_back(value);
+  else if (arg == "--package-path") parsed.package_paths.push_back(existingFolder(arg, value));
   else if (arg == "--out") parsed.out_dir = value;
   else if (arg == "--rate") parsed.rate = numberArgument(arg, value, 1.0, 20000.0);
   else if (arg == "--duration") o.duration = numberArgument(arg, value, 0.0, 1e7);

@@ -1,6 +1,7 @@
 // rmpkit: the command-line entry point.
 #include <exception>
 #include <iostream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,28 @@ constexpr const char* kUsage =
 
 }  // namespace
 
+namespace {
+
+/// Refuses an option given twice (the last would silently win; only --set, --package-path and --plugin-dir add up)
+/// and an option followed by an empty text.
+void refuseAmbiguousOptions(const std::vector<std::string>& args) {
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    // An empty text is never a usable value ("--out ''" would quietly mean the default folder).
+    if (arg.compare(0, 2, "--") == 0 && i + 1 < args.size() && args[i + 1].empty())
+      throw rmpkit::cli::UsageError(arg + ": got an empty value");
+    if (arg.size() < 3 || arg.compare(0, 2, "--") != 0) continue;
+    const std::string option = arg.substr(0, arg.find('='));
+    if (option == "--set" || option == "--package-path" || option == "--plugin-dir") continue;
+    if (!seen.insert(option).second)
+      throw rmpkit::cli::UsageError(option + " is given twice; give it once (only --set, --package-path and --plugin-dir may "
+                                    "be repeated)");
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace rmpkit::cli;
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -63,6 +86,7 @@ int main(int argc, char** argv) {
   const std::string command = args[0];
   args.erase(args.begin());
   try {
+    refuseAmbiguousOptions(args);
     if (command == "robot") return runRobotCommand(args);
     if (command == "run") return runRunCommand(args);
     if (command == "live") return runLiveCommand(args);

@@ -106,8 +106,7 @@ int runNewPluginCommand(const std::vector<std::string>& args) {
     if (arg == "--dir") {
       dir = value();
     } else if (arg == "--kind") {
-      if (kind != nullptr) throw UsageError("--kind is given twice\n" + std::string(kUsage));
-      kind = &kindNamed(value());
+      kind = &kindNamed(value());  // given once: main() refuses repeated options
     } else if (arg == "--help" || arg == "-h") {
       std::cout << kUsage;
       return kExitOk;

@@ -157,7 +157,7 @@ int runRobotCommand(const std::vector<std::string>& args) {
     } else if (arg == "--floating-base") {
       floating_base = true;
     } else if (arg == "--package-path") {
-      package_paths.push_back(value());
+      package_paths.push_back(existingFolder(arg, value()));
     } else if (!arg.empty() && arg[0] == '-' && arg.size() > 1 && !std::isdigit(static_cast<unsigned char>(arg[1]))) {
       throw UsageError("unknown option '" + arg + "'\n" + kRobotUsage);
     } else if (!urdf) {

@@ -203,7 +203,7 @@ StudyArguments parseStudyArguments(const std::vector<std::string>& args) {
     } else if (arg == "--shard") {
       shardOption(a, value());
     } else if (arg == "--package-path") {
-      a.options.package_paths.push_back(std::filesystem::absolute(value()).lexically_normal().string());
+      a.options.package_paths.push_back(std::filesystem::absolute(existingFolder(arg, value())).lexically_normal().string());
     } else if (!arg.empty() && arg[0] == '-') {
       throw UsageError("unknown option '" + arg + "'\n" + kStudyUsage);
     } else if (a.file.empty()) {

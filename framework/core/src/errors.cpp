@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <cstdio>
 
 namespace rmpkit {
 
@@ -69,6 +70,41 @@ std::string quotedExcerpt(const std::string& text) {
   while (!shown.empty() && (static_cast<unsigned char>(shown.back()) & 0xC0) == 0x80) shown.pop_back();
   if (!shown.empty() && (static_cast<unsigned char>(shown.back()) & 0xC0) == 0xC0) shown.pop_back();
   return "'" + shown + "\u2026' (" + std::to_string(text.size()) + " characters)";
+}
+
+std::size_t firstInvalidUtf8(const std::string& text) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char lead = byte(i);
+    const std::size_t length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3 : (lead >> 3) == 0x1E ? 4 : 0;
+    if (lead == 0 || length == 0 || (length == 2 && lead < 0xC2) || (length == 4 && lead > 0xF4) ||
+        i + length > text.size())
+      return i;
+    for (std::size_t k = 1; k < length; ++k)
+      if ((byte(i + k) >> 6) != 0x2) return i;
+    if (length == 3) {
+      const unsigned char second = byte(i + 1);
+      if ((lead == 0xE0 && second < 0xA0) || (lead == 0xED && second >= 0xA0)) return i;  // overlong, surrogate
+    }
+    if (length == 4) {
+      const unsigned char second = byte(i + 1);
+      if ((lead == 0xF0 && second < 0x90) || (lead == 0xF4 && second >= 0x90)) return i;  // overlong, past U+10FFFF
+    }
+    i += length;
+  }
+  return std::string::npos;
+}
+
+std::string textPosition(const std::string& text, std::size_t offset) {
+  const std::size_t line_start = offset == 0 ? 0 : text.rfind('\n', offset - 1) + 1;  // npos + 1 = 0 on line 1
+  const long line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n');
+  return std::to_string(line) + ":" + std::to_string(offset - line_start + 1);
+}
+
+std::string notUtf8Problem(const std::string& text, std::size_t offset) {
+  char hex[8];
+  std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(text[offset]));
+  return std::string("not UTF-8 text: byte ") + hex + " at offset " + std::to_string(offset);
 }
 
 }  // namespace rmpkit

@@ -118,7 +118,12 @@ void PluginRegistry::searchDirectory(const std::string& directory) {
   std::vector<std::string> files;
   for (const auto& item : std::filesystem::directory_iterator(directory, error)) {
     const std::string name = item.path().filename().string();
-    if (name.rfind("rmpkit_", 0) == 0 && item.path().extension() == ".so") files.push_back(item.path().string());
+    if (item.path().extension() != ".so") continue;
+    if (name.rfind("rmpkit_", 0) == 0)
+      files.push_back(item.path().string());
+    else if (std::find(unnamed_libraries_.begin(), unnamed_libraries_.end(), item.path().string()) ==
+             unnamed_libraries_.end())
+      unnamed_libraries_.push_back(item.path().string());
   }
   std::sort(files.begin(), files.end());
   std::vector<std::string> problems;
@@ -224,6 +229,9 @@ std::vector<std::string> PluginRegistry::unknownIdNotes(const std::string& id) c
                                     "file or folder to either",
                                     "searched: " + where};
   for (const auto& problem : load_problems_) notes.push_back("skipped, so its plugins are missing: " + problem);
+  for (const auto& library : unnamed_libraries_)
+    notes.push_back("not loaded: " + library + " (a folder's plugin libraries are the files named rmpkit_*.so; "
+                    "rename it, or name the file itself on the 'plugins:' list)");
   return notes;
 }
 

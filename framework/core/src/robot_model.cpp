@@ -186,6 +186,33 @@ std::string missingBoundsWarning(const std::string& name, bool lower_missing, bo
   return text.str();
 }
 
+/// Whether an attribute's text is exactly `count` finite numbers (into v), nothing after them.
+bool finiteNumbers(const char* text, int count, double* v) {
+  if (text == nullptr) return false;
+  std::istringstream stream(text);
+  for (int k = 0; k < count; ++k)
+    if (!(stream >> v[k]) || !std::isfinite(v[k])) return false;
+  std::string rest;
+  return !(stream >> rest);
+}
+
+/// A <limit>'s velocity and effort, where given: finite numbers >= 0 (urdfdom takes a negative velocity as none).
+bool limitRatesValid(const TiXmlElement* limit, const std::string& name, const std::string& source,
+                     std::vector<std::string>& errors) {
+  bool valid = true;
+  for (const char* attribute : {"velocity", "effort"}) {
+    const char* text = limit->Attribute(attribute);
+    double value = 0.0;
+    if (text != nullptr && (!finiteNumbers(text, 1, &value) || value < 0.0)) {
+      errors.push_back(whereIs(source, limit) + "joint '" + name + "': <limit " + attribute + "=\"" + text +
+                       "\">; expected a finite number >= 0 (" + (attribute[0] == 'v' ? "rad/s or m/s" : "N m or N") +
+                       ")");
+      valid = false;
+    }
+  }
+  return valid;
+}
+
 /// A revolute or prismatic joint's <limit>: present, each bound a number or ±inf (urdfdom's 0 when missing, with a
 /// warning), lower <= upper. Infinite bounds are replaced by 0 in the document for urdfdom, which refuses them.
 void checkJointLimit(TiXmlElement* joint, const std::string& name, const std::string& type, const std::string& source,
@@ -209,6 +236,7 @@ void checkJointLimit(TiXmlElement* joint, const std::string& name, const std::st
       valid = false;
     }
   }
+  if (!limitRatesValid(limit, name, source, check.errors)) valid = false;
   if (!valid) return;
   if (!(bounds[0] <= bounds[1])) {
     std::ostringstream message;
@@ -272,7 +300,67 @@ void checkJoint(TiXmlElement* joint, const std::string& source, std::set<std::st
                      "'; expected revolute, continuous, prismatic, fixed or floating");
   checkJointLinks(joint, name, source, links, errors);
   if (type == "revolute" || type == "prismatic") checkJointLimit(joint, name, type, source, check);
+  if (const TiXmlElement* limit = joint->FirstChildElement("limit"); limit && type == "continuous")
+    limitRatesValid(limit, name, source, errors);
   if (type == "revolute" || type == "continuous" || type == "prismatic") checkJointAxis(joint, name, source, errors);
+}
+
+/// One <geometry>'s shape: sphere radius, box size, cylinder radius and length finite and > 0, a mesh's scale (if
+/// given) 3 finite non-zero numbers. urdfdom drops a <collision> whose geometry it cannot read without a word.
+void checkGeometry(const TiXmlElement* geometry, const std::string& owner, const std::string& source,
+                   std::vector<std::string>& errors) {
+  const TiXmlElement* shape = geometry->FirstChildElement();
+  if (shape == nullptr) {
+    errors.push_back(whereIs(source, geometry) + "<geometry>" + owner + " is empty; expected <box>, <sphere>, "
+                     "<cylinder> or <mesh>");
+    return;
+  }
+  const std::string kind = shape->Value();
+  const auto require = [&](const char* attribute, int count, bool positive, const char* expected) {
+    double v[3] = {1.0, 1.0, 1.0};
+    const char* text = shape->Attribute(attribute);
+    bool ok = finiteNumbers(text, count, v);
+    for (int k = 0; k < count && ok; ++k) ok = positive ? v[k] > 0.0 : v[k] != 0.0;
+    if (!ok)
+      errors.push_back(whereIs(source, shape) + "<" + kind + (text ? " " + std::string(attribute) + "=\"" + text + "\">"
+                                                                   : "> has no '" + std::string(attribute) + "'") +
+                       owner + ": expected " + expected);
+  };
+  if (kind == "sphere") {
+    require("radius", 1, true, "a finite radius > 0 (m)");
+  } else if (kind == "box") {
+    require("size", 3, true, "3 finite sides > 0 (m)");
+  } else if (kind == "cylinder") {
+    require("radius", 1, true, "a finite radius > 0 (m)");
+    require("length", 1, true, "a finite length > 0 (m)");
+  } else if (kind == "mesh") {
+    if (shape->Attribute("scale")) require("scale", 3, false, "3 finite non-zero scale factors");
+  } else {
+    errors.push_back(whereIs(source, shape) + "<" + kind + ">" + owner + ": unknown geometry; expected <box>, "
+                     "<sphere>, <cylinder> or <mesh>");
+  }
+}
+
+/// Every link's <collision> and <visual> geometry (checkGeometry) and <inertial> mass (finite, >= 0).
+void checkLinkContents(const TiXmlElement* robot, const std::string& source, std::vector<std::string>& errors) {
+  for (const TiXmlElement* link = robot->FirstChildElement("link"); link; link = link->NextSiblingElement("link")) {
+    const char* name = link->Attribute("name");
+    const std::string owner = std::string(" of link '") + (name ? name : "") + "'";
+    for (const char* part : {"collision", "visual"})
+      for (const TiXmlElement* element = link->FirstChildElement(part); element;
+           element = element->NextSiblingElement(part))
+        if (const TiXmlElement* geometry = element->FirstChildElement("geometry"))
+          checkGeometry(geometry, " in <" + std::string(part) + ">" + owner, source, errors);
+    for (const TiXmlElement* inertial = link->FirstChildElement("inertial"); inertial;
+         inertial = inertial->NextSiblingElement("inertial"))
+      if (const TiXmlElement* mass = inertial->FirstChildElement("mass")) {
+        double value = 0.0;
+        const char* text = mass->Attribute("value");
+        if (!finiteNumbers(text, 1, &value) || value < 0.0)
+          errors.push_back(whereIs(source, mass) + "<mass value=\"" + (text ? text : "") + "\">" + owner +
+                           ": expected a finite mass >= 0 (kg)");
+      }
+  }
 }
 
 /// Every <origin> (of joints, collisions, visuals, inertials): xyz and rpy, where given, are 3 finite numbers.
@@ -408,43 +496,13 @@ std::optional<std::string> xacroProblem(const TiXmlElement* robot, const std::st
   return std::nullopt;
 }
 
-/// The offset of the first byte that is not part of well-formed UTF-8 text (a NUL, a stray continuation byte, a
-/// sequence cut short, an overlong or surrogate form), or npos. TinyXML 2.6 trusts lead bytes and reads past the end
-/// of a text that ends inside a sequence, so the text is checked before it is handed over.
-std::size_t firstInvalidUtf8(const std::string& text) {
-  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
-  for (std::size_t i = 0; i < text.size();) {
-    const unsigned char lead = byte(i);
-    const std::size_t length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3 : (lead >> 3) == 0x1E ? 4 : 0;
-    if (lead == 0 || length == 0 || (length == 2 && lead < 0xC2) || (length == 4 && lead > 0xF4) ||
-        i + length > text.size())
-      return i;
-    for (std::size_t k = 1; k < length; ++k)
-      if ((byte(i + k) >> 6) != 0x2) return i;
-    if (length == 3) {
-      const unsigned char second = byte(i + 1);
-      if ((lead == 0xE0 && second < 0xA0) || (lead == 0xED && second >= 0xA0)) return i;  // overlong, surrogate
-    }
-    if (length == 4) {
-      const unsigned char second = byte(i + 1);
-      if ((lead == 0xF0 && second < 0x90) || (lead == 0xF4 && second >= 0x90)) return i;  // overlong, past U+10FFFF
-    }
-    i += length;
-  }
-  return std::string::npos;
-}
-
 /// Checks the URDF text for the problems users make most, each with its line and column; the text urdfdom is to
 /// parse (infinite bounds replaced) in *urdfdom_xml when the check rewrote it.
 UrdfCheck precheckUrdf(const std::string& xml, const std::string& source, std::string* urdfdom_xml) {
   UrdfCheck check;
+  // TinyXML 2.6 trusts lead bytes and reads past the end of a text that ends inside a sequence: checked first.
   if (const std::size_t bad = firstInvalidUtf8(xml); bad != std::string::npos) {
-    const std::size_t line_start = bad == 0 ? 0 : xml.rfind('\n', bad - 1) + 1;  // npos + 1 = 0 on the first line
-    const long line = 1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(bad), '\n');
-    char hex[8];
-    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(xml[bad]));
-    check.errors.push_back(source + ":" + std::to_string(line) + ":" + std::to_string(bad - line_start + 1) +
-                           ": error: not UTF-8 text: byte " + hex + " at offset " + std::to_string(bad) +
+    check.errors.push_back(source + ":" + textPosition(xml, bad) + ": error: " + notUtf8Problem(xml, bad) +
                            " (is it a URDF file?)");
     return check;
   }
@@ -473,6 +531,7 @@ UrdfCheck precheckUrdf(const std::string& xml, const std::string& source, std::s
     checkJoint(joint, source, joint_names, links, check);
   checkMimics(robot, source, check.errors);
   checkOrigins(robot, source, check.errors);
+  checkLinkContents(robot, source, check.errors);
   checkNoLoop(links, source, check.errors);
   if (check.rewritten) {
     TiXmlPrinter printer;

@@ -121,6 +121,13 @@ Recorder::Recorder(const Configuration& configuration, const std::string& out_di
   result_.stop_reason = "duration";
   if (out_dir_.empty()) return;
   std::filesystem::create_directories(out_dir_);
+  // An earlier run's files in the same folder would be read with this run's (a log without outputs.log, say).
+  for (const char* earlier : {"log.csv", "scene.json", "summary.json"}) {
+    const std::filesystem::path file = std::filesystem::path(out_dir_) / earlier;
+    std::error_code error;  // remove() of a file that is not there is false without an error
+    if (!std::filesystem::remove(file, error) && error)
+      throw Error(file.string() + ": error: cannot remove this file of an earlier run: " + error.message());
+  }
   if (!configuration.outputs.log) return;
   s.log.open(out_dir_ + "/log.csv");
   if (!s.log) throw Error(out_dir_ + "/log.csv: error: cannot write the log");

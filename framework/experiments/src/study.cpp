@@ -34,17 +34,26 @@ void readSeeds(YamlReader& reader, const YAML::Node& study, StudySpec& spec) {
     for (unsigned long long s = 1; s <= 10; ++s) spec.seeds.push_back(s);
   } else if (seeds.IsScalar()) {
     long long count = 0;
-    if (!YAML::convert<long long>::decode(seeds, count) || count < 1 || count > 100000)
-      fail(seeds, "key 'seeds' must be a whole number from 1 to 100000 (seeds 1..N) or a list of seeds; got " +
-                      quotedExcerpt(seeds.Scalar()));
+    if (!config::decimalInteger(seeds.Scalar()) || !YAML::convert<long long>::decode(seeds, count) || count < 1 ||
+        count > 100000)
+      fail(seeds, "key 'seeds' must be a whole number from 1 to 100000 (seeds 1..N) or a list of seeds, in decimal; "
+                  "got " + quotedExcerpt(seeds.Scalar()));
     for (long long s = 1; s <= count; ++s) spec.seeds.push_back(static_cast<unsigned long long>(s));
   } else if (seeds.IsSequence()) {
     for (std::size_t i = 0; i < seeds.size(); ++i) {
       unsigned long long seed = 0;
-      if (!seeds[i].IsScalar() || !YAML::convert<unsigned long long>::decode(seeds[i], seed))
-        fail(seeds[i], "seeds entry " + std::to_string(i) + " is not a whole number >= 0");
-      else
-        spec.seeds.push_back(seed);
+      const bool whole = seeds[i].IsScalar() && config::decimalInteger(seeds[i].Scalar()) &&
+                         seeds[i].Scalar()[0] != '-' && YAML::convert<unsigned long long>::decode(seeds[i], seed);
+      if (!whole) {
+        fail(seeds[i], "seeds entry " + std::to_string(i) + " is not a whole number from 0 to 18446744073709551615 in "
+                       "decimal; got " + config::describeFound(seeds[i]));
+        continue;
+      }
+      const auto earlier = std::find(spec.seeds.begin(), spec.seeds.end(), seed);
+      if (earlier != spec.seeds.end())  // a run twice would be pooled twice
+        fail(seeds[i], "seeds entry " + std::to_string(i) + " repeats seed " + seeds[i].Scalar() +
+                           "; each seed is run once (a repeated one would be pooled twice)");
+      spec.seeds.push_back(seed);
     }
   } else {
     fail(seeds, "key 'seeds' must be a number or a list of seeds");
@@ -72,6 +81,22 @@ bool readOverrides(YamlReader& reader, const YAML::Node& v, const std::string& p
   return ok;
 }
 
+/// Why a method, robot or axis name cannot be one ("" if it can): it names run folders and fills CSV cells, so it
+/// is letters, digits and . _ + - only, and does not start with '.' or '-'.
+std::string studyNameProblem(const std::string& name) {
+  const auto bad = std::find_if(name.begin(), name.end(), [](char c) {
+    return !(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '+' || c == '-');
+  });
+  if (bad != name.end())
+    return "holds " + (std::isprint(static_cast<unsigned char>(*bad)) ? "'" + std::string(1, *bad) + "'"
+                                                                       : std::string("a control or non-ASCII byte")) +
+           " in " + quotedExcerpt(name) + "; expected letters, digits and . _ + - (it names run folders and CSV cells)";
+  if (name[0] == '.' || name[0] == '-')
+    return "starts with '" + std::string(1, name[0]) + "' in " + quotedExcerpt(name) +
+           "; expected a letter, digit, _ or + first (it names run folders)";
+  return "";
+}
+
 /// One entry of variants: {method, robot, config, set}; false after reporting a problem.
 bool readVariant(YamlReader& reader, const YAML::Node& v, const std::string& path,
                  const std::filesystem::path& base, StudyVariant& variant) {
@@ -91,12 +116,20 @@ bool readVariant(YamlReader& reader, const YAML::Node& v, const std::string& pat
       ok = false;
       continue;
     }
+    if (key[0] != 'c')
+      if (const std::string problem = studyNameProblem(value.Scalar()); !problem.empty()) {
+        reader.error(value, "", path, "", "key '" + std::string(key) + "' " + problem);
+        ok = false;
+        continue;
+      }
     (key[0] == 'm' ? variant.method : key[0] == 'r' ? variant.robot : variant.config) = value.Scalar();
   }
   if (!variant.config.empty()) {
     const std::filesystem::path config = base / variant.config;
     if (!std::filesystem::is_regular_file(config)) {
-      reader.error(child(v, "config"), "", path, "", "the configuration '" + config.string() + "' does not exist");
+      reader.error(child(v, "config"), "", path, "",
+                   "the configuration '" + config.string() +
+                       (std::filesystem::is_directory(config) ? "' is a folder, not a file" : "' does not exist"));
       ok = false;
     }
     variant.config = config.string();
@@ -135,7 +168,8 @@ bool readAxisValues(YamlReader& reader, const YAML::Node& entry, const std::stri
   }
   if (pairs.IsDefined()) {
     long long tasks = 0;
-    if (!pairs.IsScalar() || !YAML::convert<long long>::decode(pairs, tasks) || tasks < 2 || tasks > 100 ||
+    if (!pairs.IsScalar() || !config::decimalInteger(pairs.Scalar()) || !YAML::convert<long long>::decode(pairs, tasks) ||
+        tasks < 2 || tasks > 100 ||
         target_path.empty()) {
       reader.error(pairs, "", path, "", "'ordered_pairs' must be a whole number of tasks from 2 to 100, with 'path' "
                    "naming the sequence it sets (e.g. input.params.sequence)");
@@ -242,7 +276,11 @@ StudySpec loadStudy(const std::string& file) {
   StudySpec spec;
   spec.file = file;
   if (!std::filesystem::is_regular_file(file))
-    throw ConfigError({Diagnostic{file, "", "", "cannot read the study: the file does not exist", {}}});
+    throw ConfigError({Diagnostic{file, "", "",
+                                  std::filesystem::is_directory(file)
+                                      ? "cannot read the study: it is a folder, not a file"
+                                      : "cannot read the study: the file does not exist",
+                                  {}}});
   std::error_code error;
   const auto size = std::filesystem::file_size(file, error);
   if (const std::string problem = config::documentSizeProblem(error ? 0 : size, "a study file"); !problem.empty())

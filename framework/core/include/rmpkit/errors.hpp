@@ -39,6 +39,16 @@ std::string suggestionNote(const std::string& name, const std::vector<std::strin
 /// first 60 characters (line breaks as ⏎) then "…' (N characters)", so a wrong file never floods a message.
 std::string quotedExcerpt(const std::string& text);
 
+/// The offset of the first byte that is not part of well-formed UTF-8 text (a NUL, a stray continuation byte, a
+/// sequence cut short, an overlong or surrogate form), or npos.
+std::size_t firstInvalidUtf8(const std::string& text);
+
+/// "LINE:COLUMN" (both from 1, the column in bytes) of a byte offset in a text.
+std::string textPosition(const std::string& text, std::size_t offset);
+
+/// "not UTF-8 text: byte 0xE9 at offset N" for the byte at an offset firstInvalidUtf8() found.
+std::string notUtf8Problem(const std::string& text, std::size_t offset);
+
 /// "'a', 'b' or 'c'" for a list of names.
 std::string quotedList(const std::vector<std::string>& names);
 

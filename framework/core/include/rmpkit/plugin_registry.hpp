@@ -98,6 +98,7 @@ class PluginRegistry {
   std::vector<std::string> library_paths_;
   std::vector<PluginSearchEntry> searched_;
   std::vector<std::string> load_problems_;
+  std::vector<std::string> unnamed_libraries_;  // .so files in searched folders not named rmpkit_*.so (not loaded)
 };
 
 }  // namespace rmpkit

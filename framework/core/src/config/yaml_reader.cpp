@@ -55,9 +55,85 @@ std::string documentSizeProblem(std::size_t size, const char* what) {
          std::to_string(kMaxDocumentBytes) + " bytes (1 MiB): is it the right file?";
 }
 
+bool decimalInteger(const std::string& text) {
+  const std::size_t start = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
+  if (start == text.size() || text.find_first_not_of("0123456789", start) != std::string::npos) return false;
+  return text[start] != '0' || text.size() == start + 1;
+}
+
+namespace {
+
+/// Finds an alias inside the value of its own anchor (&t {a: *t}): yaml-cpp builds a node that contains itself, and
+/// every walk over it would recurse without end.
+class AliasCycleFinder : public YAML::EventHandler {
+ public:
+  std::optional<Diagnostic> cycle;
+  explicit AliasCycleFinder(std::string source) : source_(std::move(source)) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { pending_.reset(); }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override { pending_.reset(); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    for (const Open& open : open_)
+      if (open.anchor == anchor && anchor != YAML::NullAnchor && !cycle)
+        cycle = Diagnostic{place(mark), "", "",
+                           "the alias *" + open.name + " lies inside the value of its own anchor &" + open.name + " (" +
+                               place(open.mark) + "): a value cannot contain itself",
+                           {}};
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(anchor);
+  }
+  void OnSequenceEnd() override { open_.pop_back(); }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(anchor);
+  }
+  void OnMapEnd() override { open_.pop_back(); }
+  void OnAnchor(const YAML::Mark& mark, const std::string& name) override { pending_ = Open{0, name, mark}; }
+
+ private:
+  struct Open {
+    YAML::anchor_t anchor = YAML::NullAnchor;
+    std::string name;
+    YAML::Mark mark;
+  };
+  void open(YAML::anchor_t anchor) {
+    Open entry = pending_ ? *pending_ : Open{};
+    entry.anchor = anchor;
+    open_.push_back(entry);
+    pending_.reset();
+  }
+  std::string place(const YAML::Mark& mark) const {
+    return source_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+  }
+  std::string source_;
+  std::vector<Open> open_;
+  std::optional<Open> pending_;
+};
+
+/// Throws ConfigError at an alias that lies inside its own anchor's value (see AliasCycleFinder).
+void refuseAliasCycles(const std::string& text, const std::string& source) {
+  AliasCycleFinder finder(source);
+  std::istringstream in(text);
+  try {
+    YAML::Parser parser(in);
+    parser.HandleNextDocument(finder);
+  } catch (const YAML::Exception&) {  // YAML::Load reports it, located
+    return;
+  }
+  if (finder.cycle) throw ConfigError({*finder.cycle});
+}
+
+}  // namespace
+
 YAML::Node parseDocument(const std::string& text, const std::string& source) {
   if (const std::string problem = documentSizeProblem(text.size(), "a YAML document"); !problem.empty())
     throw ConfigError({Diagnostic{source, "", "", problem, {}}});
+  if (const std::size_t bad = firstInvalidUtf8(text); bad != std::string::npos)
+    throw ConfigError({Diagnostic{source + ":" + textPosition(text, bad), "", "",
+                                  notUtf8Problem(text, bad) + "; YAML is UTF-8 text: is it the right file?", {}}});
+  if (text.find('*') != std::string::npos) refuseAliasCycles(text, source);
   try {
     return YAML::Load(text);
   } catch (const YAML::ParserException& problem) {
@@ -324,7 +400,9 @@ std::optional<ParamValue> YamlReader::convertScalar(const YAML::Node& value, con
       if (!scalarNumber(value, &number)) return std::nullopt;
       return ParamValue(number);
     }
-    case ParamType::Integer: return scalarAs<long long>(value);
+    case ParamType::Integer:
+      if (!value.IsScalar() || !decimalInteger(value.Scalar())) return std::nullopt;
+      return scalarAs<long long>(value);
     case ParamType::Bool: return scalarAs<bool>(value);
     default:  // String, Enum, Path
       if (!value.IsScalar()) return std::nullopt;
@@ -393,11 +471,15 @@ std::optional<ParamValue> YamlReader::convert(const YAML::Node& value, const Par
                                        : convertScalar(value, spec);
   if (!result) {
     const bool number = spec.type() == ParamType::Number || spec.type() == ParamType::Integer;
+    const bool spelling = spec.type() == ParamType::Integer && value.IsScalar() && scalarAs<long long>(value);
     const char* problem = number && outOfRange(value, spec.type() == ParamType::Integer) ? " is out of range"
-                                                                                         : " has the wrong type";
+                          : spelling ? " is not written as a decimal integer"
+                                     : " has the wrong type";
+    std::vector<std::string> notes;
+    if (spelling) notes.push_back(kDecimalIntegerNote);
     if (!sequence_type)
-      error(value, yaml_path, path, plugin, what + problem + "; got " + describeFound(value) + ", expected " +
-                                                spec.expected());
+      error(value, yaml_path, path, plugin,
+            what + problem + "; got " + describeFound(value) + ", expected " + spec.expected(), notes);
     return std::nullopt;
   }
   const std::string complaint = spec.check(*result);
@@ -443,7 +525,14 @@ Parameters YamlReader::validate(const YAML::Node& map, const YAML::Node& owner, 
   for (const auto& spec : schema.specs()) {
     const YAML::Node value = is_map ? child(map, spec.name()) : YAML::Node(YAML::NodeType::Undefined);
     const std::string value_path = yaml_path.empty() ? spec.name() : yaml_path + "." + spec.name();
-    if (value.IsDefined() && !value.IsNull()) {
+    if (value.IsDefined() && value.IsNull()) {
+      // "eta:" or "eta: ~" is a key without a value, never a request for the default.
+      const auto& fallback = spec.defaultValue();
+      error(value, value_path, path, plugin,
+            std::string(noun) + " '" + spec.name() + "' has no value (null); expected " + spec.expected(),
+            {fallback ? "leave the key out for its default, " + ParamSpec::format(*fallback)
+                      : std::string(spec.isRequired() ? "it is required" : "leave the key out if it is not wanted")});
+    } else if (value.IsDefined()) {
       if (auto converted = convert(value, spec, value_path, path, plugin, noun)) parameters.set(spec.name(), *converted);
     } else if (spec.isRequired()) {
       std::string expected = spec.expected() + (spec.unit().empty() ? "" : " (" + spec.unit() + ")");

@@ -33,6 +33,15 @@ std::string documentSizeProblem(std::size_t size, const char* what);
 /// longer than kMaxDocumentBytes.
 YAML::Node parseDocument(const std::string& text, const std::string& source);
 
+/// Whether an integer is written in decimal: an optional sign, then digits without a leading zero ("0" itself
+/// aside). yaml-cpp reads '010' as 8 and '0x10' as 16 (YAML 1.2 reads '010' as 10): other spellings are refused.
+bool decimalInteger(const std::string& text);
+
+/// The note of an integer refused by decimalInteger().
+inline constexpr const char* kDecimalIntegerNote =
+    "integers are written in decimal without leading zeros ('010' is 8 to some YAML readers and 10 to others, "
+    "'0x10' is hexadecimal)";
+
 /// Where a document uses an alias (*name): yaml-cpp's node there is the anchor's own, with the anchor's marks.
 struct AliasUse {
   std::string path;         ///< the alias's place, as the validator names paths (child nodes without 'children')
