@@ -245,7 +245,25 @@ TEST_CASE("study.csv: empty cells where a time was never reached, and bad files 
     std::filesystem::copy_file(dir + "/study.columns.json", dir + "/" + name + ".columns.json");
   std::ofstream(dir + "/broken.csv") << header << "\n5,ours,arm,7,start\n";
   CHECK_THROWS_WITH(readStudyCsv(dir + "/broken.csv"),
-                    Catch::StartsWith(dir + "/broken.csv:2: error: malformed row; expected 12 comma-separated cells"));
+                    Catch::StartsWith(dir + "/broken.csv:2: error: malformed row of 5 cells; expected 12 comma-separated "
+                                      "cells"));
+  // A cell that is not of its column: named with the column and what it expects (was one "malformed row" for all).
+  const std::vector<std::pair<std::string, std::string>> bad_cells = {
+      {"5,ours,arm,-1,start,2,0,1.5,,,2.25,3", "column 'seed': got '-1', expected a whole number from 0 to "
+                                              "18446744073709551615"},
+      {"x,ours,arm,7,start,2,0,1.5,,,2.25,3", "column 'run': got 'x', expected a whole number from 0 to "},
+      {"5,ours,arm,7,start,2,maybe,1.5,,,2.25,3", "column 'converged': got 'maybe', expected 0 or 1 (or nothing)"},
+      {"5,ours,arm,7,start,2,2,1.5,,,2.25,3", "column 'converged': got '2', expected 0 or 1 (or nothing)"},
+      {"5,ours,arm,7,start,2,0,1.5,,,0x10,3", "column 'effort': got '0x10', expected a finite number (or nothing)"},
+      {"5,ours,arm,7,start,2,0,inf,,,2.25,3", "column 't_conv_pos_s': got 'inf', expected a finite number (or nothing)"},
+      {"5,ours,arm,7,begin,2,0,1.5,,,2.25,3", "column 'from': got 'begin', expected a finite number or 'start'"},
+  };
+  for (const auto& [row, message] : bad_cells) {
+    INFO(row);
+    std::ofstream(dir + "/broken.csv") << header << "\n" << row << "\n";
+    CHECK_THROWS_WITH(readStudyCsv(dir + "/broken.csv"),
+                      Catch::StartsWith(dir + "/broken.csv:2: error: malformed row: " + message));
+  }
   std::ofstream(dir + "/other.csv") << "a,b\n";
   CHECK_THROWS_WITH(readStudyCsv(dir + "/other.csv"), Catch::StartsWith(dir + "/other.csv:1: error: not a study table"));
   std::ofstream(dir + "/alone.csv") << header << "\n";

@@ -1,10 +1,12 @@
 // study.csv, its column descriptions (study.columns.json) and the markdown summary of a study.
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -54,15 +56,38 @@ std::string cellText(const ResultColumn& column, double value) {
   return text.str();
 }
 
+/// A cell of a study table as a finite decimal number (the whole cell: no hexadecimal, inf or nan), or nullopt.
+std::optional<double> decimalCell(const std::string& cell) {
+  double value = 0.0;
+  const char* end = cell.data() + cell.size();
+  const auto [ptr, problem] = std::from_chars(cell.data(), end, value);
+  if (cell.empty() || ptr != end || problem != std::errc() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+/// A cell of a column: a key's number or its missing text, a flag's 0 or 1, a figure's finite number or nothing
+/// (not measured); throws std::invalid_argument naming the column, the cell and what was expected.
 double cellValue(const ResultColumn& column, const std::string& cell) {
   if (column.kind == ResultColumn::Kind::Key && cell == column.missing) return std::numeric_limits<double>::quiet_NaN();
-  if (cell.empty()) {
-    if (column.kind != ResultColumn::Kind::Key) return std::numeric_limits<double>::quiet_NaN();
-    throw std::invalid_argument("empty cell");
-  }
-  std::size_t used = 0;
-  const double value = std::stod(cell, &used);
-  if (used != cell.size()) throw std::invalid_argument("not a number");
+  if (cell.empty() && column.kind != ResultColumn::Kind::Key) return std::numeric_limits<double>::quiet_NaN();
+  const std::optional<double> value = decimalCell(cell);
+  const bool flag = column.kind == ResultColumn::Kind::Flag;
+  if (value && (!flag || *value == 0.0 || *value == 1.0)) return *value;
+  throw std::invalid_argument("column '" + column.name + "': got " + quotedExcerpt(cell) + ", expected " +
+                              (flag ? std::string("0 or 1 (or nothing)")
+                               : column.kind == ResultColumn::Kind::Key
+                                   ? "a finite number" + (column.missing.empty() ? "" : " or '" + column.missing + "'")
+                                   : std::string("a finite number (or nothing)")));
+}
+
+/// A run's or seed's cell: a whole number in decimal digits (no sign), or throws naming the column.
+unsigned long long wholeCell(const std::string& cell, const char* column) {
+  unsigned long long value = 0;
+  const char* end = cell.data() + cell.size();
+  const auto [ptr, problem] = std::from_chars(cell.data(), end, value);
+  if (cell.empty() || ptr != end || problem != std::errc())
+    throw std::invalid_argument(std::string("column '") + column + "': got " + quotedExcerpt(cell) +
+                                ", expected a whole number from 0 to 18446744073709551615");
   return value;
 }
 
@@ -169,14 +194,14 @@ StudyRow parseRow(const StudyTable& table, const std::vector<std::string>& cells
   const std::size_t keys = keyCells(table);
   if (cells.size() != keys + table.columns.size()) throw std::invalid_argument("column count");
   StudyRow row;
-  std::size_t used = 0;
-  row.run = std::stoll(cells[0], &used);
-  if (used != cells[0].size()) throw std::invalid_argument("run");
+  const unsigned long long run = wholeCell(cells[0], "run");
+  if (run > static_cast<unsigned long long>(std::numeric_limits<long long>::max()))
+    throw std::invalid_argument("column 'run': got " + quotedExcerpt(cells[0]) + ", expected a run number");
+  row.run = static_cast<long long>(run);
   row.method = cells[1];
   row.robot = cells[2];
   row.axes.assign(cells.begin() + 3, cells.begin() + static_cast<std::ptrdiff_t>(keys) - 1);
-  row.seed = std::stoull(cells[keys - 1], &used);
-  if (used != cells[keys - 1].size()) throw std::invalid_argument("seed");
+  row.seed = wholeCell(cells[keys - 1], "seed");
   for (std::size_t c = 0; c < table.columns.size(); ++c) row.values.push_back(cellValue(table.columns[c], cells[keys + c]));
   return row;
 }
@@ -278,12 +303,15 @@ StudyTable readStudyCsv(const std::string& path) {
                 "' (from " + columnsPath(path) + ")");
   for (int number = 2; std::getline(file, line); ++number) {
     if (line.empty()) continue;
+    const std::vector<std::string> cells = splitCells(line);
+    if (cells.size() != keyCells(table) + table.columns.size())
+      throw Error(path + ":" + std::to_string(number) + ": error: malformed row of " + std::to_string(cells.size()) +
+                  " cells; expected " + std::to_string(keyCells(table) + table.columns.size()) +
+                  " comma-separated cells in the order " + header(table));
     try {
-      table.rows.push_back(parseRow(table, splitCells(line)));
-    } catch (const std::exception&) {
-      throw Error(path + ":" + std::to_string(number) + ": error: malformed row; expected " +
-                  std::to_string(keyCells(table) + table.columns.size()) + " comma-separated cells in the order " +
-                  header(table));
+      table.rows.push_back(parseRow(table, cells));
+    } catch (const std::invalid_argument& problem) {
+      throw Error(path + ":" + std::to_string(number) + ": error: malformed row: " + problem.what());
     }
   }
   if (static_cast<long long>(table.rows.size()) != described_rows)
