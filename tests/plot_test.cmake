@@ -114,6 +114,25 @@ if(EXISTS ${WORK}/bad_cell/plots OR EXISTS ${WORK}/cut_row/plots)
   message(FATAL_ERROR "rmpkit plot wrote figures of a log it refused")
 endif()
 
+# A study table whose cells do not fit their columns is refused at its line, naming the column.
+file(MAKE_DIRECTORY ${WORK}/bad_study)
+file(READ ${WORK}/study/study.csv table)
+string(REGEX MATCH "^[^\n]*\n" table_header "${table}")
+string(REGEX MATCH "^[^\n]*\n([^\n]*)\n" ignored "${table}")
+string(REGEX REPLACE "^([^,]*),([^,]*),([^,]*),([^,]*)," "\\1,\\2,\\3,0x2," bad_seed_row "${CMAKE_MATCH_1}")
+file(WRITE ${WORK}/bad_study/study.csv "${table_header}${bad_seed_row}\n")
+file(COPY ${WORK}/study/study.columns.json DESTINATION ${WORK}/bad_study)
+rmpkit(2 plot ${WORK}/bad_study)
+if(NOT err MATCHES "bad_study/study.csv:2: column 'seed': '0x2', expected a whole number")
+  message(FATAL_ERROR "rmpkit plot of a study with a bad seed: unexpected message\n${err}")
+endif()
+# An output folder below a file is an argument error, not a traceback.
+file(WRITE ${WORK}/a_file "not a folder\n")
+rmpkit(2 plot ${WORK}/obstacles --out ${WORK}/a_file/plots)
+if(NOT err MATCHES "--out: '.*a_file/plots' cannot be an output directory: Not a directory")
+  message(FATAL_ERROR "rmpkit plot --out below a file: unexpected message\n${err}")
+endif()
+
 # Bad input: not an output directory; no python3; a python3 without matplotlib (-S: no site packages).
 rmpkit(2 plot ${WORK}/study/plots)
 if(NOT err MATCHES "no log.csv: expected a run's output")

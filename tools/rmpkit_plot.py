@@ -9,6 +9,7 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 
 EXIT_BAD_INPUT = 2
@@ -64,6 +65,7 @@ def coordinate(summary, path, index):
     return f"{short(path)} {names[index]}", f"{short(path)} {names[index]}"
 
 
+DECIMAL = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")  # a number as rmpkit writes it
 TEXT_COLUMN_PREFIXES = ("status/",)  # log.csv's only columns of words (docs/config.md); every other is numbers
 
 
@@ -75,8 +77,11 @@ def excerpt(text):
 def read_log(path):
     """log.csv as {column: numpy array}; the text columns (status/) are left out. A row of the wrong length or a
     cell that is not a number is an error at its line: a log that cannot be read whole is not drawn in part."""
-    with open(path, newline="") as file:
-        rows = list(csv.reader(file))
+    try:
+        with open(path, newline="", encoding="utf-8") as file:
+            rows = list(csv.reader(file))
+    except (OSError, UnicodeDecodeError) as error:
+        raise BadInput(f"{path}: cannot read the log: {error}")
     if not rows or not rows[0] or rows[0][0] != "t":
         raise BadInput(f"{path}: not an rmpkit log (the header does not start with 't')")
     header, body = rows[0], rows[1:]
@@ -88,10 +93,12 @@ def read_log(path):
         if len(row) != len(header):
             raise BadInput(f"{path}:{line}: {len(row)} cells where the header has {len(header)} (a cut or edited log?)")
         for k, index in enumerate(numeric):
-            try:
-                values[line - 2, k] = float(row[index])
-            except ValueError:
-                raise BadInput(f"{path}:{line}: column '{header[index]}': {excerpt(row[index])} is not a number")
+            cell = row[index]
+            # What rmpkit writes: decimal numbers, and nan/inf for a value that left the doubles (float() would also
+            # take '1_0', ' 1' and 'infinity').
+            if not (DECIMAL.fullmatch(cell) or cell in ("nan", "inf", "-inf")):
+                raise BadInput(f"{path}:{line}: column '{header[index]}': {excerpt(cell)} is not a number")
+            values[line - 2, k] = float(cell)
     return {header[index]: values[:, k] for k, index in enumerate(numeric)}
 
 
@@ -101,6 +108,14 @@ def read_json(path):
             return json.load(file)
     except (OSError, ValueError) as error:
         raise BadInput(f"{path}: cannot read the summary: {error}")
+
+
+def make_output_directory(out_dir):
+    """Creates the figures' folder (after the inputs are read: nothing is made for input that is refused)."""
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as error:
+        raise BadInput(f"--out: {out_dir!r} cannot be an output directory: {error.strerror}")
 
 
 def save(figure, out_dir, name, written):
@@ -414,7 +429,7 @@ def plot_run(run_dir, out_dir):
             raise BadInput(f"{run_dir}: no {os.path.basename(path)}: expected a run's output (rmpkit run FILE --out "
                            "DIR) or a study's (study.csv)")
     log, summary = read_log(log_path), read_json(summary_path)
-    os.makedirs(out_dir, exist_ok=True)
+    make_output_directory(out_dir)
     written = []
     for plot in (plot_joints, plot_errors, plot_adaptation, plot_chart, plot_clearance):
         plot(log, summary, out_dir, written)
@@ -426,13 +441,51 @@ def plot_run(run_dir, out_dir):
 
 # -------------------------------------------------------------------------------------------------- a study
 
+def finite_decimal(cell):
+    """Whether a cell is a finite number written in decimal (what rmpkit writes; no 0x, inf, nan, _ or spaces)."""
+    return DECIMAL.fullmatch(cell) is not None and math.isfinite(float(cell))
+
+
+def study_cell_problem(cell, kind, missing):
+    """Why a study.csv cell does not fit its column's kind (key, flag, figure), or None."""
+    if kind == "flag":
+        return None if cell in ("", "0", "1") else "expected 0 or 1 (or nothing)"
+    if kind == "figure":
+        return None if cell == "" or finite_decimal(cell) else "expected a finite number (or nothing)"
+    if cell == missing or finite_decimal(cell):
+        return None
+    return "expected a finite number" + (f" or {missing!r}" if missing else "")
+
+
 def read_study(path):
-    with open(path, newline="") as file:
-        rows = list(csv.DictReader(file))
+    """study.csv as a list of {column: cell}; every cell checked against its column (study.columns.json beside it,
+    else the columns every study has): a table that cannot be read whole is not drawn in part."""
+    rows, header = [], []
+    try:
+        with open(path, newline="", encoding="utf-8") as file:
+            reader = csv.reader(file)
+            header = next(reader, [])
+            for line, cells in enumerate(reader, start=2):
+                if len(cells) != len(header):
+                    raise BadInput(f"{path}:{line}: {len(cells)} cells where the header has {len(header)}")
+                rows.append((line, dict(zip(header, cells))))
+    except (OSError, UnicodeDecodeError) as error:
+        raise BadInput(f"{path}: cannot read the study table: {error}")
     needed = {"method", "seed", "from", "to", "t_conv_pos_s", "t_conv_rot_s"}
-    if not rows or not needed <= set(rows[0]):
+    if not rows or not needed <= set(header):
         raise BadInput(f"{path}: not a study table (needs the columns {', '.join(sorted(needed))})")
-    return rows
+    described = os.path.join(os.path.dirname(path) or ".", "study.columns.json")
+    columns = read_json(described).get("columns", []) if os.path.isfile(described) else []
+    for line, row in rows:
+        for name in ("run", "seed"):
+            if name in row and not row[name].isdigit():
+                raise BadInput(f"{path}:{line}: column '{name}': {excerpt(row[name])}, expected a whole number")
+        for column in columns:
+            cell = row.get(column.get("name"), "")
+            problem = study_cell_problem(cell, column.get("kind"), column.get("missing", ""))
+            if problem:
+                raise BadInput(f"{path}:{line}: column '{column.get('name')}': {excerpt(cell)}, {problem}")
+    return [row for _, row in rows]
 
 
 def study_axes(study_dir):
@@ -642,7 +695,7 @@ def plot_study_inputs(study_dir, rows, transition, out_dir, written, sweep_axes=
 def plot_study(study_dir, out_dir, transition):
     rows = read_study(os.path.join(study_dir, "study.csv"))
     axes, pooled = study_axes(study_dir)
-    os.makedirs(out_dir, exist_ok=True)
+    make_output_directory(out_dir)
     written = []
     plot_study_convergence(rows, out_dir, written)
     for axis in axes:
