@@ -203,9 +203,33 @@ std::vector<std::pair<std::string, double>> namedValues(const std::vector<std::s
     if (!ok)
       throw ParameterError(parameter, "entry '" + entry + "' is not name=value with a value > 0; expected e.g. "
                            "rotation=0.3", "", static_cast<int>(k));
-    out.emplace_back(entry.substr(0, equals), value);
+    const std::string name = entry.substr(0, equals);
+    for (std::size_t j = 0; j < out.size(); ++j)
+      if (out[j].first == name)
+        throw ParameterError(parameter, "entry '" + entry + "' names group '" + name + "' again (entry " +
+                             std::to_string(j) + "); give each group once", "", static_cast<int>(k));
+    out.emplace_back(name, value);
   }
   return out;
+}
+
+/// Throws ParameterError at the first entry of a group parameter that names a group no mission leaf has (a
+/// misspelt group would otherwise change nothing).
+void requireKnownGroups(const std::vector<std::pair<std::string, double>>& entries, const std::string& parameter,
+                        const std::vector<std::string>& leaf_groups) {
+  std::vector<std::string> groups;
+  for (const auto& group : leaf_groups)
+    if (!group.empty() && std::find(groups.begin(), groups.end(), group) == groups.end()) groups.push_back(group);
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const std::string& name = entries[k].first;
+    if (std::find(groups.begin(), groups.end(), name) != groups.end()) continue;
+    const auto near = nearestNames(name, groups);
+    throw ParameterError(parameter, "names group '" + name + "', which no mission leaf has",
+                         near.empty() ? (groups.empty() ? "no mission leaf has a group ('group:' on a tree node)"
+                                                        : "expected one of the mission leaves' groups: " + quotedList(groups))
+                                      : "did you mean " + quotedList(near) + "?",
+                         static_cast<int>(k));
+  }
 }
 
 }  // namespace
@@ -253,6 +277,8 @@ std::unique_ptr<Workspace> TaskAdaptation::createWorkspace(const RmpTree& tree) 
   if (!without_goal.empty())
     throw ParameterError("", "mission leaf '" + without_goal.front() + "' has no goal; task adaptation reweights "
                              "targets (position, orientation, spring-damper)");
+  requireKnownGroups(group_sigma_, "group_sigma", state->group_names);
+  requireKnownGroups(group_slow_, "group_slow_speed", state->group_names);
   if (state->leaves.empty())
     throw ParameterError("", "the tree has no mission leaf; mark the task targets with 'mission: true'");
   const std::size_t n = state->leaves.size();

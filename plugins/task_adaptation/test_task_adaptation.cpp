@@ -320,6 +320,17 @@ TEST_CASE("adapter/task_adaptation explains what it needs", "[task_adaptation]")
   CHECK_THROWS_WITH(loadConfigurationFromString(bad, "adapt.yaml", ""),
                     Catch::Contains("parameter 'sharpening' is not a known choice; got 'softmx'") &&
                         Catch::Contains("did you mean 'softmax'?"));
+  // A group parameter names groups of mission leaves, each once (a misspelt one would change nothing).
+  CHECK_THROWS_WITH(loadConfigurationFromString(twoTargets("{group_sigma: [headng=0.3]}"), "adapt.yaml", ""),
+                    Catch::Contains("parameter 'group_sigma': names group 'headng', which no mission leaf has") &&
+                        Catch::Contains("did you mean 'heading'?"));
+  CHECK_THROWS_WITH(loadConfigurationFromString(twoTargets("{group_slow_speed: [arm=0.1]}"), "adapt.yaml", ""),
+                    Catch::Contains("names group 'arm', which no mission leaf has") &&
+                        Catch::Contains("expected one of the mission leaves' groups: 'heading'"));
+  CHECK_THROWS_WITH(loadConfigurationFromString(twoTargets("{group_sigma: [heading=0.3, heading=1]}"), "adapt.yaml", ""),
+                    Catch::Contains("parameter 'group_sigma': entry 'heading=1' names group 'heading' again (entry 0); "
+                                    "give each group once"));
+  CHECK_NOTHROW(loadConfigurationFromString(twoTargets("{group_sigma: [heading=0.3]}"), "adapt.yaml", ""));
   std::string scale = twoTargets("{}");
   scale.replace(scale.find("scale: [0.5, 0.5]"), 17, "scale: [0.5]");
   CHECK_THROWS_WITH(loadConfigurationFromString(scale, "adapt.yaml", ""),
