@@ -7,11 +7,15 @@
 //
 // Before the first sample and after the last one the input is the first / last sample (or zero with
 // outside: zero). The whole file is read and checked when the experiment is built; a step is a cursor move.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
+#include <rmpkit/errors.hpp>
 #include <rmpkit/input_space.hpp>
 #include <rmpkit/param_fields.hpp>
 #include <rmpkit/plugin.hpp>
@@ -56,28 +60,26 @@ class CsvReplay : public rmpkit::InputSource {
                                        "columns); add an input_space section");
     dim_ = context.input_space->dim();
     const std::string& file = settings_.file;
+    std::error_code error;
+    if (std::filesystem::is_directory(file, error))
+      throw rmpkit::ParameterError("file", "cannot read '" + file + "': it is a folder, not a file");
     std::ifstream in(file);
     if (!in) throw rmpkit::ParameterError("file", "cannot read '" + file + "': the file does not exist or is not readable");
     std::string line;
     if (!std::getline(in, line)) throw rmpkit::ParameterError("file", file + ": the file is empty; expected a header line");
+    checkHeader(file, line);
     const double offset = settings_.time_offset;
     for (int number = 2; std::getline(in, line); ++number) {
       if (line.empty() || line[0] == '#') continue;
       std::vector<double> cells;
       std::stringstream stream(line);
       for (std::string cell; std::getline(stream, cell, ',');) {
-        std::size_t used = 0;
-        double value = NAN;
-        try {
-          value = std::stod(cell, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        while (used < cell.size() && std::isspace(static_cast<unsigned char>(cell[used]))) ++used;
-        if (used == 0 || used != cell.size() || !std::isfinite(value))
+        const std::optional<double> value = decimalNumber(cell);
+        if (!value)
           throw rmpkit::ParameterError("file", file + ":" + std::to_string(number) + ": cell " +
-                                       std::to_string(cells.size() + 1) + " is not a finite number; got '" + cell + "'");
-        cells.push_back(value);
+                                       std::to_string(cells.size() + 1) + " is not a finite decimal number; got " +
+                                       rmpkit::quotedExcerpt(cell));
+        cells.push_back(*value);
       }
       if (static_cast<int>(cells.size()) != dim_ + 1)
         throw rmpkit::ParameterError("file", file + ":" + std::to_string(number) + ": " + std::to_string(cells.size()) +
@@ -89,6 +91,35 @@ class CsvReplay : public rmpkit::InputSource {
       values_.insert(values_.end(), cells.begin() + 1, cells.end());
     }
     if (times_.empty()) throw rmpkit::ParameterError("file", file + ": no samples after the header");
+  }
+
+  /// A cell as a finite number in decimal (spaces around it allowed; no hexadecimal, inf or nan), or nullopt.
+  static std::optional<double> decimalNumber(const std::string& cell) {
+    const std::size_t first = cell.find_first_not_of(" \t\r"), last = cell.find_last_not_of(" \t\r");
+    if (first == std::string::npos) return std::nullopt;
+    double value = 0.0;
+    const char* end = cell.data() + last + 1;
+    const auto [ptr, problem] = std::from_chars(cell.data() + first, end, value);
+    if (ptr != end || problem != std::errc() || !std::isfinite(value)) return std::nullopt;
+    return value;
+  }
+
+  /// The first line is the header: t and one name per coordinate of H, not a sample (which would be lost).
+  void checkHeader(const std::string& file, const std::string& line) const {
+    std::vector<std::string> names;
+    std::stringstream stream(line);
+    for (std::string cell; std::getline(stream, cell, ',');) names.push_back(cell);
+    const bool numbers = !names.empty() && std::all_of(names.begin(), names.end(), [](const std::string& cell) {
+      return decimalNumber(cell).has_value();
+    });
+    if (numbers)
+      throw rmpkit::ParameterError("file", file + ":1: the first line is a sample (" + rmpkit::quotedExcerpt(line) +
+                                   "), not a header; expected a header line first, e.g. t," +
+                                   (dim_ > 0 ? "u_1" : "") + (dim_ > 1 ? ",...,u_" + std::to_string(dim_) : ""));
+    if (static_cast<int>(names.size()) != dim_ + 1)
+      throw rmpkit::ParameterError("file", file + ":1: the header has " + std::to_string(names.size()) +
+                                   " columns; expected " + std::to_string(dim_ + 1) +
+                                   " (t and one per coordinate of H)");
   }
 
   int dim() const override { return dim_; }

@@ -78,7 +78,7 @@ TEST_CASE("input/csv_replay holds or interpolates the recorded input", "[csv_rep
 TEST_CASE("input/csv_replay names the line and cell of a bad recording", "[csv_replay]") {
   CHECK_THAT(errorOf("{file: /nonexistent/rec.csv}"), Catch::Contains("parameter 'file': cannot read '/nonexistent/rec.csv'"));
   const std::string cell = writeFile("rmpkit_replay_cell.csv", "t,u1,u2\n0,1,2\n0.1,x,2\n");
-  CHECK_THAT(errorOf("{file: " + cell + "}"), Catch::Contains(cell + ":3: cell 2 is not a finite number; got 'x'"));
+  CHECK_THAT(errorOf("{file: " + cell + "}"), Catch::Contains(cell + ":3: cell 2 is not a finite decimal number; got 'x'"));
   const std::string columns = writeFile("rmpkit_replay_columns.csv", "t,u1,u2\n0,1,2,3\n");
   CHECK_THAT(errorOf("{file: " + columns + "}"),
              Catch::Contains(columns + ":2: 4 cells; expected 3 (t and one per coordinate of H)"));
@@ -88,7 +88,18 @@ TEST_CASE("input/csv_replay names the line and cell of a bad recording", "[csv_r
   CHECK_THAT(errorOf("{file: " + close + "}"),
              Catch::Contains(close + ":3: time 1e-07 does not increase; expected t > 2e-07"));
   const std::string nan = writeFile("rmpkit_replay_nan.csv", "t,u1,u2\n0.5,nan,2\n");
-  CHECK_THAT(errorOf("{file: " + nan + "}"), Catch::Contains(nan + ":2: cell 2 is not a finite number; got 'nan'"));
+  CHECK_THAT(errorOf("{file: " + nan + "}"), Catch::Contains(nan + ":2: cell 2 is not a finite decimal number; got 'nan'"));
+  const std::string hex = writeFile("rmpkit_replay_hex.csv", "t,u1,u2\n0,0x1,2\n");  // std::stod read it as 1
+  CHECK_THAT(errorOf("{file: " + hex + "}"), Catch::Contains(hex + ":2: cell 2 is not a finite decimal number; got '0x1'"));
+  const std::string no_header = writeFile("rmpkit_replay_no_header.csv", "0,0.1,0\n0.5,1,2\n");  // a sample lost
+  CHECK_THAT(errorOf("{file: " + no_header + "}"),
+             Catch::Contains(no_header + ":1: the first line is a sample ('0,0.1,0'), not a header; expected a header "
+                                         "line first, e.g. t,u_1,...,u_2"));
+  const std::string header = writeFile("rmpkit_replay_header.csv", "t,u1\n0,1,2\n");
+  CHECK_THAT(errorOf("{file: " + header + "}"),
+             Catch::Contains(header + ":1: the header has 2 columns; expected 3 (t and one per coordinate of H)"));
+  CHECK_THAT(errorOf("{file: " + std::filesystem::temp_directory_path().string() + "}"),
+             Catch::Contains("it is a folder, not a file"));
   const std::string empty = writeFile("rmpkit_replay_empty.csv", "t,u1,u2\n");
   CHECK_THAT(errorOf("{file: " + empty + "}"), Catch::Contains(empty + ": no samples after the header"));
   CHECK_THAT(errorOf("{file: " + empty + ", interpolation: cubic}"),
