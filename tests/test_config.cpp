@@ -251,6 +251,27 @@ TEST_CASE("a plugin whose createWorkspace() throws is a configuration error at i
                              "value that is not a std::exception"));
 }
 
+TEST_CASE("a leaf that throws is left out, and what it threw is kept: in the summary and the run's result",
+          "[config][run]") {
+  std::string yaml = reachConfig(std::string("plugins: [") + RMPKIT_TEST_PLUGIN_DIR + "/rmpkit_test_kinds.so]\n");
+  for (bool foreign : {false, true}) {
+    std::string with = yaml;
+    with.replace(with.find("  joints:"), 0,
+                 std::string("  broken: {type: test/throw_after, params: {after: 0.1, foreign: ") +
+                     (foreign ? "true" : "false") + "}}\n");
+    const auto out = tempDir("throw_run");
+    const RunResult result = runExperiment(load(with, {"simulation.duration=0.2"}), RunOptions{out, {}, {}});
+    CHECK(result.ok);
+    CHECK(result.fault_events == 51);  // t = 0.1 ... 0.2 at dt 0.002
+    const std::string text = foreign ? "an exception that is not a std::exception" : "test/throw_after: thrown on purpose";
+    CHECK(result.fault_notes == std::vector<std::string>{"/tree/broken (test/throw_after): 51 faults, the last one threw '" +
+                                                         text + "'"});
+    CHECK_THAT(readFile(out + "/summary.json"),
+               Catch::Contains("\"/tree/broken\": {\"status\": \"threw\", \"type\": \"test/throw_after\", "
+                               "\"threw\": \"" + text + "\"}"));
+  }
+}
+
 TEST_CASE("a leaf that turns NaN is left out, counted by path, and max_faults makes the run fail", "[config][run]") {
   const std::string plugins = std::string("plugins: [") + RMPKIT_TEST_PLUGIN_DIR + "]\n";
   std::string yaml = reachConfig(plugins);
@@ -267,6 +288,11 @@ TEST_CASE("a leaf that turns NaN is left out, counted by path, and max_faults ma
   CHECK(result.final_q.allFinite());
   CHECK_THAT(readFile(out + "/summary.json"), Catch::Contains("\"faults_by_node\": {\"/tree/broken\": 201}"));
   CHECK_THAT(readFile(out + "/log.csv"), Catch::Contains(",non_finite,"));
+
+  CHECK_THAT(readFile(out + "/summary.json"),
+             Catch::Contains("\"last_fault_by_node\": {\"/tree/broken\": {\"status\": \"non_finite\", \"type\": "
+                             "\"test/nan_after\"}}"));
+  CHECK(result.fault_notes == std::vector<std::string>{"/tree/broken (test/nan_after): 201 faults, the last one non_finite"});
 
   const RunResult failed = runExperiment(load(yaml, {"simulation.max_faults=5"}), RunOptions{out, {}, {}});
   CHECK_FALSE(failed.ok);

@@ -11,6 +11,7 @@
 #include "rmpkit/symmetric_eigen.hpp"
 #include "rmpkit/task_maps.hpp"
 #include "rmpkit/tree.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/point_obstacles.hpp"
 #include "support/test_support.hpp"
 
@@ -589,6 +590,9 @@ TEST_CASE("a diagonal-metric leaf is pulled back as its full metric is, and its 
     const Eigen::VectorXd expected = clean.step(clean_data, x, xd, 0.0);
     CHECK(faulty.step(faulty_data, x, xd, 0.0) == expected);
     CHECK(faulty_data.status(bad) == (throws ? NodeStatus::Threw : NodeStatus::NonFinite));
+    CHECK(faulty_data.lastFault(bad) == faulty_data.status(bad));
+    CHECK(std::string(faulty_data.lastFaultText(bad)) == (throws ? "diagonal leaf failure" : ""));
+    CHECK(faulty_data.lastFault(map) == NodeStatus::Active);  // never faulted
     CHECK(faulty_data.status(map) == NodeStatus::NoContribution);
     CHECK(faulty_data.faultsThisStep() == std::vector<NodeId>{bad});
   }
@@ -830,4 +834,34 @@ TEST_CASE("rows past a map's declared rows in use are not read, and more rows th
     CHECK(too_many.faults.size() == 1);
     CHECK(too_many.qdd.allFinite());
   }
+}
+
+namespace {
+/// A leaf whose evaluate() throws a std::runtime_error with a given text.
+class ThrowingLeaf : public LeafPolicy {
+ public:
+  explicit ThrowingLeaf(std::string text) : text_(std::move(text)) {}
+  int dim() const override { return kAnyDimension; }
+  bool evaluate(const LeafInput&, LeafOutput&, Workspace*) const override { throw std::runtime_error(text_); }
+
+ private:
+  std::string text_;
+};
+}  // namespace
+
+TEST_CASE("what a leaf threw is kept per node, cut to the buffer, without an allocation", "[tree][faults]") {
+  RmpTree tree(3);
+  tree.addLeaf(tree.root(), "keep", std::make_shared<WavyLeaf>(3, 27));
+  const std::string long_text(500, 'x');
+  const NodeId thrower = tree.addLeaf(tree.root(), "throws", std::make_shared<ThrowingLeaf>(long_text));
+  TreeData data = tree.createData();
+  const Eigen::Vector3d y(0.1, 0.2, 0.3), yd(0.0, 0.1, 0.0);
+  tree.step(data, y, yd, 0.0);  // the first step may set up what the exception machinery needs
+  test::startCountingAllocations(true);
+  tree.step(data, y, yd, 0.0);
+  const std::size_t allocations = test::stopCountingAllocations();
+  CHECK(allocations <= 2);  // the plugin's throw: the exception object and its message; the tree adds none
+  CHECK(data.status(thrower) == NodeStatus::Threw);
+  CHECK(data.faultCount(thrower) == 2);
+  CHECK(std::string(data.lastFaultText(thrower)) == long_text.substr(0, TreeData::kFaultTextSize - 1));
 }

@@ -202,6 +202,8 @@ int runRunCommand(const std::vector<std::string>& args) {
               << (experiment.outputs.log ? " and " + options.out_dir + "/log.csv" : "") << "\n";
     if (!result.input_report.empty()) std::cout << result.input_report;
   }
+  // A run that went on without a node still says which node and why (summary.json: faults_by_node).
+  for (const auto& note : result.fault_notes) std::cerr << "rmpkit run: warning: " << note << "\n";
   if (!result.ok) {
     std::cerr << "rmpkit run: error: the run failed (" << result.stop_reason << ") at t = " << numberText(result.t_end)
               << " s; " << options.out_dir << " holds what it had\n";
@@ -346,6 +348,14 @@ int runStepCommand(const std::vector<std::string>& args) {
     u_source = "--u";
   }
   const Eigen::VectorXd& qdd = controller.step(q, v, t);
+  const TreeData& data = controller.data();
+  for (NodeId id : data.faultsThisStep()) {
+    const TreeNode& node = controller.tree().node(id);
+    std::cerr << "rmpkit step: warning: " << node.path << " (" << node.type << ") was left out of the step: "
+              << (data.status(id) == NodeStatus::Threw ? "it threw " + quotedExcerpt(data.lastFaultText(id))
+                                                      : std::string(nodeStatusName(data.status(id))))
+              << "\n";
+  }
   if (step.json) std::cout << stepJson(c, controller, q, v, t, u_source) << "\n";
   else std::cout << "qdd: " << exactList(qdd) << "\n";
   return kExitOk;

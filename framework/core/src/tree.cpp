@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace rmpkit {
 
@@ -151,6 +152,8 @@ TreeData RmpTree::createData() const {
   data.diagonal_.assign(n, 1);  // every M starts as zero
   data.rows_in_use_.assign(n, 0);
   data.fault_count_.assign(n, 0);
+  data.last_fault_.assign(n, NodeStatus::Active);
+  data.fault_text_.assign(n, {});
   data.faults_.reserve(n);
   data.workspace_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -229,19 +232,25 @@ bool finiteTopRows(const Eigen::MatrixXd& J, Eigen::Index rows) {
   return true;
 }
 
-/// A plugin's evaluate() at the plugin boundary: Active, Failed (it returned false) or Threw (whatever it threw).
+/// A plugin's evaluate() at the plugin boundary: Active, Failed (it returned false) or Threw (whatever it threw),
+/// the exception's text copied into text (kFaultTextSize bytes, cut; no allocation).
 template <typename Evaluate>
-NodeStatus guarded(Evaluate&& evaluate) noexcept {
+NodeStatus guarded(Evaluate&& evaluate, char* text) noexcept {
   try {
     return evaluate() ? NodeStatus::Active : NodeStatus::Failed;
+  } catch (const std::exception& error) {
+    std::snprintf(text, TreeData::kFaultTextSize, "%s", error.what());
   } catch (...) {
-    return NodeStatus::Threw;
+    std::snprintf(text, TreeData::kFaultTextSize, "%s", "an exception that is not a std::exception");
   }
+  return NodeStatus::Threw;
 }
 }  // namespace
 
 void TreeData::recordFault(NodeId id) {
   ++fault_count_[id];
+  last_fault_[id] = status_[id];
+  if (status_[id] != NodeStatus::Threw) fault_text_[id][0] = '\0';
   faults_.push_back(id);  // capacity reserved for every node: no allocation
 }
 
@@ -269,7 +278,8 @@ void RmpTree::pushforward(TreeData& data, const Eigen::Ref<const Eigen::VectorXd
     if (node.kind != TreeNode::Kind::TaskMap) continue;
     TaskMapInput in{data.x_[node.parent], data.xd_[node.parent], kinematics, t, curvature};
     TaskMapOutput out{data.x_[i], data.xd_[i], data.J_[i], data.Jdot_yd_[i]};
-    data.status_[i] = guarded([&] { return node.map->evaluate(in, out, data.workspace_[i].get()); });
+    data.status_[i] =
+        guarded([&] { return node.map->evaluate(in, out, data.workspace_[i].get()); }, data.fault_text_[i].data());
     // A map that names more rows in use than it has has broken its contract: left out as if it had failed.
     const Eigen::Index rows = out.rows_in_use < 0 ? node.dim : out.rows_in_use;
     if (data.status_[i] == NodeStatus::Active && rows > node.dim) data.status_[i] = NodeStatus::Failed;
@@ -306,14 +316,15 @@ void RmpTree::evaluateLeaves(TreeData& data, double t) const {
       // Only the diagonal: M's other entries are zero since createData() and nothing writes them.
       Eigen::VectorXd& m = data.f_tmp_[i];
       zero(m);
-      data.status_[i] = guarded([&] { return node.diagonal->evaluateDiagonal(in, data.f_[i], m, workspace); });
+      data.status_[i] = guarded([&] { return node.diagonal->evaluateDiagonal(in, data.f_[i], m, workspace); },
+                                data.fault_text_[i].data());
       data.M_[i].diagonal() = m;
       if (data.status_[i] == NodeStatus::Active && !(finite(data.f_[i]) && finite(m)))
         data.status_[i] = NodeStatus::NonFinite;
     } else {
       zero(data.M_[i]);
       LeafOutput out{data.f_[i], data.M_[i]};
-      data.status_[i] = guarded([&] { return node.leaf->evaluate(in, out, workspace); });
+      data.status_[i] = guarded([&] { return node.leaf->evaluate(in, out, workspace); }, data.fault_text_[i].data());
       if (data.status_[i] == NodeStatus::Active && !(finite(data.f_[i]) && finite(data.M_[i])))
         data.status_[i] = NodeStatus::NonFinite;
     }

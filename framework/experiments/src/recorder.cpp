@@ -272,6 +272,16 @@ void Recorder::finish(const Controller& controller, RunResult& result) {
     result.input_report = reporting->report(controller.inputWorkspace());
     result.input_results = reporting->resultTable(controller.inputWorkspace());
   }
+  for (std::size_t i = 1; i < tree.nodes().size(); ++i) {
+    const auto id = static_cast<NodeId>(i);
+    if (data.faultCount(id) == 0) continue;
+    const NodeStatus last = data.lastFault(id);
+    result.fault_notes.push_back(tree.nodes()[i].path + " (" + tree.nodes()[i].type + "): " +
+                                 std::to_string(data.faultCount(id)) + (data.faultCount(id) == 1 ? " fault" : " faults") +
+                                 ", the last one " +
+                                 (last == NodeStatus::Threw ? "threw " + quotedExcerpt(data.lastFaultText(id))
+                                                            : std::string(nodeStatusName(last))));
+  }
   if (s.log.is_open()) s.log.flush();
   if (!out_dir_.empty()) writeSummary(out_dir_ + "/summary.json", configuration_, result, controller);
 }

@@ -34,6 +34,17 @@ void writeFaults(JsonWriter& json, const RunResult& result, const RmpTree& tree,
     if (data.faultCount(static_cast<NodeId>(i)) > 0)
       json.key(tree.nodes()[i].path).value(static_cast<unsigned long long>(data.faultCount(static_cast<NodeId>(i))));
   json.endObject();
+  // What each of them did at its last fault: its status, and what its plugin threw if it threw.
+  json.key("last_fault_by_node").beginObject();
+  for (std::size_t i = 1; i < tree.nodes().size(); ++i) {
+    const auto id = static_cast<NodeId>(i);
+    if (data.faultCount(id) == 0) continue;
+    json.key(tree.nodes()[i].path).beginObject().key("status").value(nodeStatusName(data.lastFault(id)));
+    json.key("type").value(tree.nodes()[i].type);
+    if (data.lastFault(id) == NodeStatus::Threw) json.key("threw").value(std::string(data.lastFaultText(id)));
+    json.endObject();
+  }
+  json.endObject();
   json.key("joint_limit_violations").value(result.joint_limit_violations);
   json.key("max_joint_limit_violation").value(result.max_limit_violation);
 }

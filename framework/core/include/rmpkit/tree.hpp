@@ -2,6 +2,7 @@
 // of a control step: pushforward, pullback (with the curvature term) and resolve.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -128,6 +129,12 @@ class TreeData {
   std::uint64_t faultCount(NodeId id) const { return fault_count_[id]; }
   /// Nodes left out of the last step for NaN/Inf or failure (not the disabled ones).
   const std::vector<NodeId>& faultsThisStep() const { return faults_; }
+  /// The status of the node's last fault (Active if it never had one).
+  NodeStatus lastFault(NodeId id) const { return last_fault_[id]; }
+  /// What the node's plugin threw at its last fault of status Threw (the exception's what(), cut to
+  /// kFaultTextSize − 1 bytes; "" for other faults): kept in a buffer made once, so no allocation.
+  const char* lastFaultText(NodeId id) const { return fault_text_[id].data(); }
+  static constexpr std::size_t kFaultTextSize = 160;  ///< bytes kept of a thrown exception's text
   /// Resolved acceleration q̈ of the last step (size nv).
   const Eigen::VectorXd& acceleration() const { return qdd_; }
   /// What the last resolve did.
@@ -148,6 +155,8 @@ class TreeData {
   std::vector<std::uint8_t> diagonal_;  // per inner node: its M of this pullback has only diagonal entries
   std::vector<Eigen::Index> rows_in_use_;  // per task map: the rows of J its last evaluate() used (the rest zero)
   std::vector<std::uint64_t> fault_count_;
+  std::vector<NodeStatus> last_fault_;
+  std::vector<std::array<char, kFaultTextSize>> fault_text_;
   std::vector<NodeId> faults_;  // capacity reserved for every node
   std::vector<std::unique_ptr<Workspace>> workspace_;
   std::vector<std::shared_ptr<const void>> owners_;  // keeps plugin code alive while its workspaces exist

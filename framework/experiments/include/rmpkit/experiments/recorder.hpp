@@ -52,6 +52,8 @@ struct RunResult {
   std::vector<TargetResult> targets;     ///< one per target leaf, in tree order
   std::vector<RunMetric> metrics;        ///< figures reported by task maps, in the order first reported
   std::string input_report;              ///< the input source's text table of its results (RunReporting::report)
+  /// One line per node that had faults: "/tree/x (type): N faults, the last one threw 'text'" (or its status).
+  std::vector<std::string> fault_notes;
   ResultTable input_results;             ///< the same as numbers (RunReporting::resultTable)
 };
 
