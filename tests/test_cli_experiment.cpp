@@ -72,7 +72,10 @@ TEST_CASE("rmpkit run writes its outputs and reports, and a failed run exits 1 a
                              " --set simulation.duration=0.2 --set 'robot.q0=[1.79e308, -0.785398, 0, -2.356194, 0, "
                              "1.570796, 0.785398]' --set 'robot.qd0=[1e308, 0, 0, 0, 0, 0, 0]' --quiet");
   CHECK(failing.exit_code == 1);
-  CHECK_THAT(failing.err, Catch::StartsWith("rmpkit run: error: the run failed (non_finite_state) at t = "));
+  // First the nodes that were left out (the state left the doubles through them), then the run's end.
+  CHECK_THAT(failing.err, Catch::StartsWith("rmpkit run: warning: /tree/hand (map/link_point): ") &&
+                              Catch::Contains(" faults, the last one non_finite\n") &&
+                              Catch::Contains("\nrmpkit run: error: the run failed (non_finite_state) at t = "));
   std::ifstream failed_summary(out / "summary.json");
   std::string failed_text((std::istreambuf_iterator<char>(failed_summary)), std::istreambuf_iterator<char>());
   CHECK_THAT(failed_text, Catch::Contains("\"status\": \"failed\", \"stop_reason\": \"non_finite_state\""));
