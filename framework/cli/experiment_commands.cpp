@@ -1,4 +1,5 @@
 // `rmpkit check`, `describe`, `run` and `plugins`.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -60,8 +61,11 @@ ConfigArguments parseArguments(const std::vector<std::string>& args, const std::
 }
 
 void printDiagnostics(const ConfigError& error) {
-  for (const auto& diagnostic : error.diagnostics()) std::cerr << diagnostic.format() << "\n";
+  // A wrong file can hold thousands of problems: the first ones are the ones to read.
+  constexpr std::size_t kShown = 100;
   const std::size_t n = error.diagnostics().size();
+  for (std::size_t i = 0; i < std::min(n, kShown); ++i) std::cerr << error.diagnostics()[i].format() << "\n";
+  if (n > kShown) std::cerr << "... and " << n - kShown << " more, not shown\n";
   std::cerr << n << (n == 1 ? " error" : " errors") << "\n";
 }
 

@@ -498,6 +498,18 @@ std::optional<std::string> xacroProblem(const TiXmlElement* robot, const std::st
 
 /// Checks the URDF text for the problems users make most, each with its line and column; the text urdfdom is to
 /// parse (infinite bounds replaced) in *urdfdom_xml when the check rewrote it.
+/// Messages "SOURCE:LINE:COL: ..." in file order (the checks run part by part); the others keep their place last.
+void sortByPlace(std::vector<std::string>& messages, const std::string& source) {
+  const auto place = [&](const std::string& message) {
+    long line = 0, column = 0;
+    if (message.compare(0, source.size() + 1, source + ":") == 0)
+      std::sscanf(message.c_str() + source.size() + 1, "%ld:%ld", &line, &column);
+    return std::make_pair(line > 0 ? line : std::numeric_limits<long>::max(), column);
+  };
+  std::stable_sort(messages.begin(), messages.end(),
+                   [&](const std::string& a, const std::string& b) { return place(a) < place(b); });
+}
+
 UrdfCheck precheckUrdf(const std::string& xml, const std::string& source, std::string* urdfdom_xml) {
   UrdfCheck check;
   // TinyXML 2.6 trusts lead bytes and reads past the end of a text that ends inside a sequence: checked first.
@@ -533,6 +545,7 @@ UrdfCheck precheckUrdf(const std::string& xml, const std::string& source, std::s
   checkOrigins(robot, source, check.errors);
   checkLinkContents(robot, source, check.errors);
   checkNoLoop(links, source, check.errors);
+  sortByPlace(check.errors, source);
   if (check.rewritten) {
     TiXmlPrinter printer;
     document.Accept(&printer);

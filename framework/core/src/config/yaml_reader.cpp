@@ -112,6 +112,18 @@ class AliasCycleFinder : public YAML::EventHandler {
   std::optional<Open> pending_;
 };
 
+/// The first line (from 1) up to last_line whose indentation holds a tab, or 0.
+int firstTabIndentedLine(const std::string& text, int last_line) {
+  int line = 1;
+  for (std::size_t start = 0; start < text.size() && line <= last_line; ++line) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::size_t indent_end = text.find_first_not_of(" \t", start);
+    if (text.find('\t', start) < std::min(indent_end, end)) return line;
+    start = end + 1;
+  }
+  return 0;
+}
+
 /// Throws ConfigError at an alias that lies inside its own anchor's value (see AliasCycleFinder).
 void refuseAliasCycles(const std::string& text, const std::string& source) {
   AliasCycleFinder finder(source);
@@ -137,9 +149,12 @@ YAML::Node parseDocument(const std::string& text, const std::string& source) {
   try {
     return YAML::Load(text);
   } catch (const YAML::ParserException& problem) {
+    std::vector<std::string> notes;
+    if (const int tabbed = firstTabIndentedLine(text, problem.mark.line + 1); tabbed > 0)
+      notes.push_back("line " + std::to_string(tabbed) + " is indented with a tab; YAML indents with spaces only");
     throw ConfigError({Diagnostic{source + ":" + std::to_string(problem.mark.line + 1) + ":" +
                                       std::to_string(problem.mark.column + 1),
-                                  "", "", "invalid YAML: " + problem.msg, {}}});
+                                  "", "", "invalid YAML: " + problem.msg, notes}});
   } catch (const YAML::Exception& problem) {
     throw ConfigError({Diagnostic{source, "", "", std::string("invalid YAML: ") + problem.what(), {}}});
   }
@@ -386,7 +401,11 @@ bool YamlReader::checkKeys(const YAML::Node& map, const std::vector<std::string>
       error(it->first, key_path, path, plugin, std::string(noun) + " '" + key + "' is given twice");
       continue;
     }
-    if (std::find(accepted.begin(), accepted.end(), key) == accepted.end())
+    if (key == "<<" && std::find(accepted.begin(), accepted.end(), key) == accepted.end())
+      error(it->first, key_path, path, plugin, "a YAML merge key ('<<') is not read here",
+            {"yaml-cpp, the YAML reader of rmpkit, does not merge mappings: write the keys out, or give the whole "
+             "value as an alias (key: *anchor)"});
+    else if (std::find(accepted.begin(), accepted.end(), key) == accepted.end())
       error(it->first, key_path, path, plugin, std::string("unknown ") + noun + " '" + key + "'",
             keyNotes(key, accepted, nouns));
   }
