@@ -71,16 +71,25 @@ std::string readText(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
 }
 
+/// Every diagnostic of loading a study file that must fail, one formatted line (with its notes) after another.
+std::string studyErrors(const std::string& file) {
+  try {
+    loadStudy(file);
+  } catch (const ConfigError& error) {
+    std::string all;
+    for (const auto& d : error.diagnostics()) all += d.format() + "\n";
+    return all;
+  }
+  FAIL("expected an error from " << file);
+  return "";
+}
+
 }  // namespace
 
 TEST_CASE("a study file's problems are all reported, in file order, with their place", "[study]") {
   const std::string file = test::sourcePath("tests/studies/bad_study.yaml");
-  try {
-    loadStudy(file);
-    FAIL("expected an error");
-  } catch (const ConfigError& error) {
-    std::string all;
-    for (const auto& d : error.diagnostics()) all += d.format() + "\n";
+  {
+    const std::string all = studyErrors(file);
     const std::string f = file;
     CHECK(all == f + ":2:10: error: /study: key 'seeds' must be a whole number from 1 to 100000 (seeds 1..N) or a list "
                  "of seeds, in decimal; got 'many'\n" +
@@ -98,12 +107,8 @@ TEST_CASE("a study file's problems are all reported, in file order, with their p
 TEST_CASE("a study's names that cannot name run folders, repeated or non-decimal seeds and a folder as config are "
           "errors at their place", "[study]") {
   const std::string file = test::sourcePath("tests/studies/bad_names_study.yaml");
-  try {
-    loadStudy(file);
-    FAIL("expected an error");
-  } catch (const ConfigError& error) {
-    std::string all;
-    for (const auto& d : error.diagnostics()) all += d.format() + "\n";
+  {
+    const std::string all = studyErrors(file);
     const std::string f = file;
     const std::string names = "; expected letters, digits and . _ + - (it names run folders and CSV cells)\n";
     CHECK(all == f + ":2:14: error: /study: seeds entry 1 is not a whole number from 0 to 18446744073709551615 in "
