@@ -118,6 +118,12 @@ TEST_CASE("rmpkit view: a run's page holds its scene and the logged columns the 
     CHECK(errorOf(dir) == dir + "/log.csv:" + std::to_string(rows + 2) + ": error: 3 cells; the header has " +
                               std::to_string(header.size()) + " (a log cut short?)");
   }
+  SECTION("a cell that is not a number is an error at its line and column") {
+    std::string bad = last;
+    bad.replace(0, bad.find(','), "0x1");  // t in hexadecimal (strtod read it as 1)
+    std::ofstream(dir + "/log.csv", std::ios::app) << bad << "\n";
+    CHECK(errorOf(dir) == dir + "/log.csv:" + std::to_string(rows + 2) + ": error: column 't': '0x1' is not a number");
+  }
   SECTION("a run without scene.json says where it comes from") {
     std::filesystem::remove(dir + "/scene.json");
     CHECK(errorOf(dir) == dir + "/scene.json: error: no such file; a run's directory holds scene.json from `rmpkit run`, "

@@ -1,11 +1,13 @@
 #include "rmpkit/view/viewer_page.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <dlfcn.h>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -71,16 +73,28 @@ bool viewerColumn(const std::string& name, const std::set<std::string>& missions
   return false;
 }
 
-/// A cell as a JSON number (null for nan, inf or text); `digits` significant digits.
-void appendNumber(std::string& out, const std::string& cell, int digits) {
-  char* end = nullptr;
-  const double value = std::strtod(cell.c_str(), &end);
-  if (cell.empty() || *end != '\0' || !std::isfinite(value)) {
+/// A log cell as rmpkit writes it: a decimal number, or nan / inf / -inf (a value that left the doubles: nullopt).
+/// Throws Error at the cell's line and column name for anything else (text, hexadecimal, an empty cell).
+std::optional<double> logCell(const std::string& cell, const std::string& log_path, std::size_t line,
+                              const std::string& column) {
+  if (cell == "nan" || cell == "inf" || cell == "-inf") return std::nullopt;
+  double value = 0.0;
+  const char* end = cell.data() + cell.size();
+  const auto [ptr, problem] = std::from_chars(cell.data(), end, value);
+  if (cell.empty() || ptr != end || problem != std::errc())
+    throw Error(log_path + ":" + std::to_string(line) + ": error: column '" + column + "': " + quotedExcerpt(cell) +
+                " is not a number");
+  return value;
+}
+
+/// A number as JSON (null for none); `digits` significant digits.
+void appendNumber(std::string& out, const std::optional<double>& value, int digits) {
+  if (!value || !std::isfinite(*value)) {
     out += "null";
     return;
   }
   char text[40];
-  std::snprintf(text, sizeof text, "%.*g", digits, value);
+  std::snprintf(text, sizeof text, "%.*g", digits, *value);
   out += text;
 }
 
@@ -94,8 +108,10 @@ std::string seriesJson(const std::string& log_path, const std::set<std::string>&
   const std::vector<std::string> header = splitCells(line);
   if (header.front() != "t") throw Error(log_path + ":1:1: error: found '" + header.front().substr(0, 40) + "'; expected the column t first");
   std::vector<std::string> rows;
+  std::vector<std::size_t> row_lines;  // each row's line in the file, for messages
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
+    row_lines.push_back(number);
     const std::size_t cells = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
     if (cells != header.size())
       throw Error(log_path + ":" + std::to_string(number) + ": error: " + std::to_string(cells) + " cells; the header has " +
@@ -108,13 +124,16 @@ std::string seriesJson(const std::string& log_path, const std::set<std::string>&
   for (std::size_t c = 0; c < header.size(); ++c)
     if (viewerColumn(header[c], missions)) selected.push_back(c);
   std::vector<std::string> columns(selected.size(), "[");
-  for (std::size_t r = 0; r < rows.size(); r += stride) {
+  for (std::size_t r = 0; r < rows.size(); ++r) {  // every row checked, every stride-th drawn
     const std::vector<std::string> cells = splitCells(rows[r]);
+    const bool drawn = r % stride == 0;
     for (std::size_t k = 0; k < selected.size(); ++k) {
+      const auto value = logCell(cells[selected[k]], log_path, row_lines[r], header[selected[k]]);
+      if (!drawn) continue;
       if (columns[k].size() > 1) columns[k] += ',';
-      appendNumber(columns[k], cells[selected[k]], header[selected[k]] == "t" ? 10 : 6);
+      appendNumber(columns[k], value, header[selected[k]] == "t" ? 10 : 6);
     }
-    ++view.rows;
+    if (drawn) ++view.rows;
   }
   std::string json = "{\"t\":" + columns[0] + "],\"columns\":{";
   for (std::size_t k = 1; k < selected.size(); ++k) {
