@@ -1,5 +1,6 @@
 #include "rmpkit/task_maps.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "rmpkit/errors.hpp"
@@ -108,7 +109,13 @@ bool DistanceToPointMap::evaluate(const TaskMapInput& in, TaskMapOutput& out, Wo
 JointSubsetMap::JointSubsetMap(const RobotModel& robot, const std::vector<std::string>& joint_names)
     : robot_nv_(robot.nv()) {
   if (joint_names.empty()) throw RobotModelError(robot.sourceFile() + ": error: a joint subset needs at least one joint");
-  for (const auto& name : joint_names) {
+  for (std::size_t k = 0; k < joint_names.size(); ++k) {
+    const std::string& name = joint_names[k];
+    // A joint named twice would count twice in every metric below the map.
+    if (std::find(joint_names.begin(), joint_names.begin() + static_cast<std::ptrdiff_t>(k), name) !=
+        joint_names.begin() + static_cast<std::ptrdiff_t>(k))
+      throw RobotModelError(robot.sourceFile() + ": error: joint '" + name + "' is named twice in the joint subset; "
+                            "name each joint once");
     const Joint& joint = robot.joints()[robot.jointIndex(name)];
     if (joint.isMimic())
       throw RobotModelError(robot.sourceFile() + ": error: joint '" + name + "' is a mimic joint of '" +

@@ -1,10 +1,12 @@
 #include "rmpkit/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "assimp_mesh.hpp"
@@ -86,6 +88,15 @@ void readBinaryStl(const std::string& bytes, TriangleMesh& mesh) {
   }
 }
 
+/// The OBJ statements other than v and f (Wavefront's list): they carry no surface geometry and are skipped.
+bool objStatementWithoutSurface(const std::string& keyword) {
+  static const std::set<std::string> kSkipped = {
+      "vt", "vn", "vp", "o", "g", "s", "usemtl", "mtllib", "l", "p", "cstype", "deg", "bmat", "step", "curv",
+      "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con", "mg", "bevel", "c_interp", "d_interp",
+      "lod", "maplib", "usemap", "shadow_obj", "trace_obj", "ctech", "stech"};
+  return kSkipped.count(keyword) > 0;
+}
+
 void readObj(std::istream& in, TriangleMesh& mesh) {
   std::string text;
   int line = 0;
@@ -94,7 +105,9 @@ void readObj(std::istream& in, TriangleMesh& mesh) {
     const auto t = tokens(text);
     if (t.empty() || t[0][0] == '#') continue;
     if (t[0] == "v") {
-      if (t.size() != 4 && t.size() != 5) throw MeshError(lineText(line, "expected 'v X Y Z'; got " + quotedExcerpt(text)));
+      if (t.size() != 4 && t.size() != 5 && t.size() != 7)  // X Y Z, with W, or with a colour R G B
+        throw MeshError(lineText(line, "expected 'v X Y Z [W]' or 'v X Y Z R G B'; got " + quotedExcerpt(text)));
+      for (std::size_t k = 4; k < t.size(); ++k) parseNumber(t[k], line);  // read only to refuse text
       mesh.vertices.emplace_back(parseNumber(t[1], line), parseNumber(t[2], line), parseNumber(t[3], line));
     } else if (t[0] == "f") {
       if (t.size() < 4) throw MeshError(lineText(line, "a face needs at least 3 vertices; got " + quotedExcerpt(text)));
@@ -113,8 +126,11 @@ void readObj(std::istream& in, TriangleMesh& mesh) {
         face.push_back(static_cast<int>(resolved));
       }
       for (std::size_t k = 1; k + 1 < face.size(); ++k) mesh.triangles.push_back({face[0], face[k], face[k + 1]});
+    } else if (!objStatementWithoutSurface(t[0])) {
+      throw MeshError(lineText(line, "unknown OBJ statement " + quotedExcerpt(t[0]) + " (in " + quotedExcerpt(text) +
+                                         "); expected v, f, or a statement without surface geometry (vt, vn, o, g, "
+                                         "s, usemtl, mtllib, l, p, ...)"));
     }
-    // vt, vn, o, g, s, usemtl, mtllib, l, p: not geometry of the surface, ignored.
   }
 }
 
@@ -134,6 +150,9 @@ TriangleMesh loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   if (!own) {
     readWithAssimp(path, mesh);
   } else if (extension == "obj") {
+    if (const std::size_t bad = firstInvalidUtf8(bytes); bad != std::string::npos)
+      throw MeshError(lineText(1 + static_cast<int>(std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bad), '\n')),
+                               notUtf8Problem(bytes, bad) + "; an OBJ file is text (is it the right file?)"));
     std::istringstream in(bytes);
     readObj(in, mesh);
   } else {

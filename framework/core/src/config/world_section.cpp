@@ -141,7 +141,16 @@ void readObstacle(YamlReader& reader, const YAML::Node& obstacle, std::size_t i,
   if (const YAML::Node motion_node = child(obstacle, "motion"); motion_node.IsDefined() && !motion_node.IsNull())
     ok = readMotion(reader, motion_node, yaml_path + ".motion", path + "/motion", motion) && ok;
   if (!ok) return;
-  if (!names.insert(p.string("name")).second) {
+  const std::string& name = p.string("name");
+  // Names label log columns, closest pairs and the viewer's objects: text a reader can tell apart.
+  if (name.empty() || name.find_first_of("/,\"") != std::string::npos ||
+      name.find_first_not_of(" ") == std::string::npos) {
+    reader.error(child(obstacle, "name"), yaml_path + ".name", path, "",
+                 "obstacle name " + quotedExcerpt(name) + " cannot name an obstacle; expected a non-empty name "
+                 "without '/', ',' or '\"'");
+    return;
+  }
+  if (!names.insert(name).second) {
     reader.error(child(obstacle, "name"), yaml_path + ".name", path, "", "obstacle name '" + p.string("name") + "' is used twice");
     return;
   }
